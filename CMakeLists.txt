@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.22)
+project(rdogm VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(RDOGM_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(RDOGM_BUILD_BENCH "Build dogm_bench (Google Benchmark)" ON)
+option(RDOGM_CYCLONE_TESTS "Build the cross-vendor tests against Cyclone DDS" ON)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+# Warnings for the project's own code (generated code gets its own, quieter flags).
+set(RDOGM_WARNINGS -Wall -Wextra -Wpedantic)
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fastcdr REQUIRED)
+find_package(fastrtps 2.9 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(octomap REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(PNG REQUIRED)
+find_package(nanoflann QUIET)
+
+if(RDOGM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+# Where the repository's own config files live (tests and tools read defaults from here).
+set(RDOGM_CONFIG_DIR ${CMAKE_SOURCE_DIR}/config)
+set(RDOGM_SHARED_DIR ${CMAKE_SOURCE_DIR}/../shared)
+
+add_subdirectory(idl)
+add_subdirectory(components)
+add_subdirectory(bridge)
+if(RDOGM_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

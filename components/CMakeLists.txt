@@ -1,0 +1,8 @@
+# Each component is a pure core library plus, where it talks DDS, a thin node.
+add_subdirectory(common)
+add_subdirectory(dds)
+foreach(dir dogm eval static_map_exporter recorder)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -1,0 +1,1 @@
+# DDS layer: filled in by the foundation work

@@ -1,0 +1,1 @@
+# IDL generation: filled in by the foundation work
