@@ -1,0 +1,98 @@
+#include "rdogm/radarscenes/geometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rdogm::radarscenes {
+
+double wrapAngle(double angle_rad) {
+  const double two_pi = 2.0 * M_PI;
+  double a = std::fmod(angle_rad + M_PI, two_pi);
+  if (a <= 0.0) a += two_pi;
+  return a - M_PI;
+}
+
+void sensorToCar(const SensorMount& mount, double range_m, double azimuth_sc_rad, double& x_cc_m,
+                 double& y_cc_m) {
+  const double a = azimuth_sc_rad + mount.yaw_rad;
+  x_cc_m = mount.x_m + range_m * std::cos(a);
+  y_cc_m = mount.y_m + range_m * std::sin(a);
+}
+
+void carToSequence(const EgoState& ego, double x_cc_m, double y_cc_m, double& x_seq_m,
+                   double& y_seq_m) {
+  const double c = std::cos(ego.yaw_rad);
+  const double s = std::sin(ego.yaw_rad);
+  x_seq_m = ego.x_m + c * x_cc_m - s * y_cc_m;
+  y_seq_m = ego.y_m + s * x_cc_m + c * y_cc_m;
+}
+
+void sequenceToCar(const EgoState& ego, double x_seq_m, double y_seq_m, double& x_cc_m,
+                   double& y_cc_m) {
+  const double c = std::cos(ego.yaw_rad);
+  const double s = std::sin(ego.yaw_rad);
+  const double dx = x_seq_m - ego.x_m;
+  const double dy = y_seq_m - ego.y_m;
+  x_cc_m = c * dx + s * dy;
+  y_cc_m = -s * dx + c * dy;
+}
+
+double compensateRangeRate(const SensorMount& mount, const EgoState& ego, double vr_mps,
+                           double azimuth_sc_rad) {
+  const double az_car = azimuth_sc_rad + mount.yaw_rad;
+  const double w = ego.yaw_rate_rps;
+  return vr_mps + (ego.vx_mps - w * mount.y_m) * std::cos(az_car) +
+         w * mount.x_m * std::sin(az_car);
+}
+
+double uncompensateRangeRate(const SensorMount& mount, const EgoState& ego,
+                             double vr_compensated_mps, double azimuth_sc_rad) {
+  return vr_compensated_mps - (compensateRangeRate(mount, ego, 0.0, azimuth_sc_rad));
+}
+
+static EgoState toEgo(const OdometrySample& s) {
+  EgoState e;
+  e.x_m = s.x_seq_m;
+  e.y_m = s.y_seq_m;
+  e.yaw_rad = s.yaw_seq_rad;
+  e.vx_mps = s.vx_mps;
+  e.yaw_rate_rps = s.yaw_rate_rps;
+  return e;
+}
+
+EgoState interpolateEgo(const std::vector<OdometrySample>& odometry, std::int64_t timestamp_us) {
+  if (odometry.empty()) return EgoState{};
+  if (timestamp_us <= odometry.front().timestamp_us) return toEgo(odometry.front());
+  if (timestamp_us >= odometry.back().timestamp_us) return toEgo(odometry.back());
+  const auto it =
+      std::upper_bound(odometry.begin(), odometry.end(), timestamp_us,
+                       [](std::int64_t t, const OdometrySample& s) { return t < s.timestamp_us; });
+  const OdometrySample& b = *it;
+  const OdometrySample& a = *(it - 1);
+  const double f = static_cast<double>(timestamp_us - a.timestamp_us) /
+                   static_cast<double>(b.timestamp_us - a.timestamp_us);
+  EgoState e;
+  e.x_m = a.x_seq_m + f * (b.x_seq_m - a.x_seq_m);
+  e.y_m = a.y_seq_m + f * (b.y_seq_m - a.y_seq_m);
+  e.yaw_rad = wrapAngle(a.yaw_seq_rad + f * wrapAngle(b.yaw_seq_rad - a.yaw_seq_rad));
+  e.vx_mps = a.vx_mps + f * (b.vx_mps - a.vx_mps);
+  e.yaw_rate_rps = a.yaw_rate_rps + f * (b.yaw_rate_rps - a.yaw_rate_rps);
+  return e;
+}
+
+std::size_t closestOdometryIndex(const std::vector<OdometrySample>& odometry,
+                                 std::int64_t timestamp_us) {
+  if (odometry.empty()) return 0;
+  const auto it =
+      std::lower_bound(odometry.begin(), odometry.end(), timestamp_us,
+                       [](const OdometrySample& s, std::int64_t t) { return s.timestamp_us < t; });
+  if (it == odometry.begin()) return 0;
+  if (it == odometry.end()) return odometry.size() - 1;
+  const std::size_t hi = static_cast<std::size_t>(it - odometry.begin());
+  const std::size_t lo = hi - 1;
+  return (timestamp_us - odometry[lo].timestamp_us) <= (odometry[hi].timestamp_us - timestamp_us)
+             ? lo
+             : hi;
+}
+
+}  // namespace rdogm::radarscenes

@@ -1,0 +1,24 @@
+# Bridge side: RadarScenes-layout I/O and the dogm_sim simulator.
+if(TARGET hdf5::hdf5)
+  set(_rdogm_test_hdf5 hdf5::hdf5)
+else()
+  set(_rdogm_test_hdf5 ${HDF5_C_LIBRARIES})
+  include_directories(${HDF5_C_INCLUDE_DIRS})
+endif()
+
+if(TARGET rdogm_radarscenes)
+  rdogm_add_gtest(test_bridge_radarscenes_golden
+    SOURCES radarscenes_golden_test.cpp
+    LIBS rdogm_radarscenes)
+  rdogm_add_gtest(test_bridge_radarscenes_io
+    SOURCES radarscenes_io_test.cpp
+    LIBS rdogm_radarscenes ${_rdogm_test_hdf5} nlohmann_json::nlohmann_json)
+endif()
+
+if(TARGET rdogm_sim AND TARGET dogm_sim)
+  rdogm_add_gtest(test_bridge_sim
+    SOURCES sim_test.cpp
+    LIBS rdogm_sim rdogm_radarscenes
+    TIMEOUT 600)
+  add_dependencies(test_bridge_sim dogm_sim)
+endif()
