@@ -11,6 +11,7 @@ endif()
 
 option(RDOGM_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(RDOGM_BUILD_BENCH "Build dogm_bench (Google Benchmark)" ON)
+set(RDOGM_SKIP_DIRS "" CACHE STRING "Developer aid: sub-folders to leave out of the build (e.g. \"eval;sim\")")
 option(RDOGM_CYCLONE_TESTS "Build the cross-vendor tests against Cyclone DDS" ON)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -2,7 +2,7 @@
 add_subdirectory(common)
 add_subdirectory(dds)
 foreach(dir dogm eval static_map_exporter recorder)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt AND NOT dir IN_LIST RDOGM_SKIP_DIRS)
     add_subdirectory(${dir})
   endif()
 endforeach()

@@ -1,0 +1,19 @@
+# One object extracted from the grid. Same fields as DynamicObject.idl.
+uint8 CAR=0
+uint8 LARGE_VEHICLE=1
+uint8 TWO_WHEELER=2
+uint8 PEDESTRIAN=3
+uint8 PEDESTRIAN_GROUP=4
+uint32 id
+uint8 class_id
+string class_name
+float32 score
+float64 x
+float64 y
+float32 vx
+float32 vy
+float32 length
+float32 width
+float32 yaw
+float32 age
+uint32 num_particles

@@ -1,0 +1,18 @@
+# One scan of one radar. Same fields as RadarScan.idl.
+std_msgs/Header header          # stamp = scan time, frame_id = radar_<sensor_id>
+uint32 sensor_id
+float64 mount_x                 # m, vehicle frame
+float64 mount_y                 # m
+float64 mount_yaw               # rad
+float32 fov_half_angle          # rad
+float32 min_range               # m
+float32 max_range               # m
+float32 azimuth_std             # rad
+float32 range_std               # m
+float32 range_rate_std          # m/s
+float64 ego_x                   # m, world frame
+float64 ego_y                   # m
+float64 ego_yaw                 # rad
+float64 ego_vx                  # m/s
+float64 ego_yaw_rate            # rad/s
+RadarDetection[] detections
