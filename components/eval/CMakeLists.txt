@@ -3,6 +3,7 @@
 
 # --- rdogm_hdbscan: HDBSCAN* and 2-D geometry helpers (used by the DOGM object extractor and eval) ---
 add_library(rdogm_hdbscan
+  hdbscan/src/hdbscan.cpp
   hdbscan/src/oriented_box.cpp)
 target_include_directories(rdogm_hdbscan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/hdbscan/include)
 target_compile_features(rdogm_hdbscan PUBLIC cxx_std_17)

@@ -5,3 +5,6 @@ rdogm_add_gtest(eval_metrics_test
 rdogm_add_gtest(eval_io_test
   SOURCES io_test.cpp
   LIBS rdogm_eval)
+rdogm_add_gtest(eval_hdbscan_test
+  SOURCES hdbscan_test.cpp
+  LIBS rdogm_hdbscan)

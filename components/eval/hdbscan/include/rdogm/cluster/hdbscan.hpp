@@ -1,0 +1,97 @@
+// HDBSCAN* (Campello, Moulavi, Sander 2013; McInnes, Healy, Astels 2017) for 2-D points, e.g. the
+// particles of a DOGM's dynamic cells.
+//
+// Steps: core distances (k-NN on a nanoflann KD-tree) → minimum spanning tree of the mutual-
+// reachability graph (KD-tree Borůvka, or Prim O(n²) for small n) → single-linkage dendrogram →
+// condensed tree (min_cluster_size) → excess-of-mass (or leaf) selection → labels.
+// Deterministic: ties between equal edge weights are broken by point index everywhere, so the MST
+// is unique and both MST algorithms return the same tree.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "rdogm/cluster/oriented_box.hpp"
+
+namespace rdogm::cluster {
+
+enum class ClusterSelection {
+  kExcessOfMass,  ///< EOM: maximise total stability (the HDBSCAN* default)
+  kLeaf,          ///< the leaves of the condensed tree: smallest, most homogeneous clusters
+};
+
+enum class MstAlgorithm {
+  kAuto,           ///< Prim below 512 points, else Borůvka
+  kPrim,           ///< O(n²) time, O(n) memory, no tree
+  kBoruvkaKdTree,  ///< Borůvka with a KD-tree nearest-other-component search, ~O(n log² n)
+};
+
+struct HdbscanParams {
+  int min_cluster_size = 5;  ///< ≥ 2: smallest group of points that is a cluster
+  /// k of the core distance: distance to the k-th nearest neighbour counting the point itself
+  /// (Campello et al.; scikit-learn). 0 → min_cluster_size. 1 → plain single linkage. (The Python
+  /// `hdbscan` package does not count the point itself: its min_samples = m is our m + 1.)
+  int min_samples = 0;
+  ClusterSelection selection = ClusterSelection::kExcessOfMass;
+  /// Lets the root (all points) be selected as the one cluster. Off by default as in the
+  /// reference implementations; a DOGM scene with a single object needs it on.
+  bool allow_single_cluster = false;
+  /// With the root selected: points that leave the root at a mutual-reachability distance ≤ this
+  /// are members. 0 → the reference rule (members only if they leave at the largest λ of the root).
+  double root_member_max_distance_m = 0.0;
+  /// Mutual-reachability distances below this are taken as this (λ = 1/d stays finite for
+  /// duplicate points, e.g. resampled particle copies). Must be > 0.
+  double distance_floor_m = 1e-9;
+  /// > 0: above this many points, cluster a deterministic subsample (every (n/max_points)-th point
+  /// in input order; min_cluster_size and min_samples scaled by max_points/n, at least 2 and 1),
+  /// then give each left-out point the label of its nearest sampled point when that point is in a
+  /// cluster and within its (subsample) core distance, else noise. 0: no cap.
+  std::size_t max_points = 0;
+  MstAlgorithm mst = MstAlgorithm::kAuto;
+};
+
+struct HdbscanResult {
+  std::vector<int> labels;            ///< per input point: −1 noise, else 0..num_clusters−1
+  std::vector<double> probabilities;  ///< membership strength in [0, 1] (0 for noise)
+  int num_clusters = 0;
+  std::vector<double> stabilities;   ///< per cluster label: its excess of mass
+  std::size_t clustered_points = 0;  ///< points that went through the tree (< n if subsampled)
+};
+
+/// One MST edge; a < b are point indices.
+struct MstEdge {
+  std::uint32_t a = 0;
+  std::uint32_t b = 0;
+  double weight = 0.0;  ///< mutual-reachability distance
+};
+
+/// One condensed-tree entry: `child` (a point, or a cluster when child_is_cluster) leaves cluster
+/// `parent` at λ = 1/distance with `size` points. Cluster 0 is the root; children have larger ids.
+struct CondensedEntry {
+  int parent = 0;
+  int child = 0;
+  bool child_is_cluster = false;
+  double lambda = 0.0;
+  std::size_t size = 1;
+};
+
+/// Core distance of every point for k = min_samples (counting the point itself; k capped at n).
+std::vector<double> coreDistances(const std::vector<Point2>& points, int min_samples);
+
+/// MST of the mutual-reachability graph, edges in the order of the tie-broken total order
+/// (weight, a, b). n − 1 edges (none for n < 2).
+std::vector<MstEdge> mutualReachabilityMst(const std::vector<Point2>& points,
+                                           const std::vector<double>& core_distances,
+                                           MstAlgorithm algorithm = MstAlgorithm::kAuto);
+
+/// The condensed tree of an MST (edges sorted as mutualReachabilityMst returns them).
+std::vector<CondensedEntry> condensedTree(std::size_t num_points,
+                                          const std::vector<MstEdge>& mst_sorted,
+                                          int min_cluster_size, double distance_floor_m = 1e-9);
+
+/// The whole pipeline. Throws std::invalid_argument for min_cluster_size < 2, min_samples < 0,
+/// distance_floor_m ≤ 0 or non-finite coordinates.
+HdbscanResult hdbscan(const std::vector<Point2>& points, const HdbscanParams& params);
+
+}  // namespace rdogm::cluster

@@ -1,0 +1,592 @@
+#include "rdogm/cluster/hdbscan.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+#include <nanoflann.hpp>
+
+namespace rdogm::cluster {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// ---------------------------------------------------------------------------------------------
+// nanoflann adaptor over a vector of points.
+struct PointCloudAdaptor {
+  const std::vector<Point2>& pts;
+  std::size_t kdtree_get_point_count() const { return pts.size(); }
+  double kdtree_get_pt(std::size_t i, std::size_t dim) const {
+    return dim == 0 ? pts[i].x : pts[i].y;
+  }
+  template <class BBox>
+  bool kdtree_get_bbox(BBox& /*bb*/) const {
+    return false;
+  }
+};
+using NanoKdTree =
+    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointCloudAdaptor>,
+                                        PointCloudAdaptor, 2, std::uint32_t>;
+
+// ---------------------------------------------------------------------------------------------
+// Edge order: (weight, a, b) lexicographic, a < b. A strict total order → a unique MST.
+struct EdgeKey {
+  double w = kInf;
+  std::uint32_t a = std::numeric_limits<std::uint32_t>::max();
+  std::uint32_t b = std::numeric_limits<std::uint32_t>::max();
+};
+inline bool keyLess(const EdgeKey& x, const EdgeKey& y) {
+  if (x.w != y.w) return x.w < y.w;
+  if (x.a != y.a) return x.a < y.a;
+  return x.b < y.b;
+}
+inline EdgeKey makeKey(double w, std::uint32_t i, std::uint32_t j) {
+  return i < j ? EdgeKey{w, i, j} : EdgeKey{w, j, i};
+}
+
+struct UnionFind {
+  std::vector<std::uint32_t> parent, rank;
+  explicit UnionFind(std::size_t n) : parent(n), rank(n, 0) {
+    std::iota(parent.begin(), parent.end(), 0u);
+  }
+  std::uint32_t find(std::uint32_t x) {
+    while (parent[x] != x) {
+      parent[x] = parent[parent[x]];
+      x = parent[x];
+    }
+    return x;
+  }
+  // Returns false when already joined.
+  bool unite(std::uint32_t a, std::uint32_t b) {
+    a = find(a);
+    b = find(b);
+    if (a == b) return false;
+    if (rank[a] < rank[b]) std::swap(a, b);
+    parent[b] = a;
+    if (rank[a] == rank[b]) ++rank[a];
+    return true;
+  }
+};
+
+inline double dist(const Point2& p, const Point2& q) { return std::hypot(p.x - q.x, p.y - q.y); }
+
+// ---------------------------------------------------------------------------------------------
+std::vector<MstEdge> primMst(const std::vector<Point2>& pts, const std::vector<double>& core) {
+  const auto n = static_cast<std::uint32_t>(pts.size());
+  std::vector<MstEdge> edges;
+  if (n < 2) return edges;
+  edges.reserve(n - 1);
+  std::vector<char> in_tree(n, 0);
+  std::vector<EdgeKey> best(n);
+  std::uint32_t u = 0;
+  in_tree[0] = 1;
+  for (std::uint32_t step = 1; step < n; ++step) {
+    std::uint32_t next = n;
+    for (std::uint32_t v = 0; v < n; ++v) {
+      if (in_tree[v]) continue;
+      const double w = std::max({core[u], core[v], dist(pts[u], pts[v])});
+      const EdgeKey k = makeKey(w, u, v);
+      if (keyLess(k, best[v])) best[v] = k;
+      if (next == n || keyLess(best[v], best[next])) next = v;
+    }
+    in_tree[next] = 1;
+    edges.push_back(MstEdge{best[next].a, best[next].b, best[next].w});
+    u = next;
+  }
+  return edges;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Borůvka: every round, each component finds its cheapest edge to another component with a
+// KD-tree search that prunes subtrees lying entirely in the query's component, and subtrees whose
+// lower bound max(core_q, min core in subtree, box distance) exceeds the component's best so far.
+class BoruvkaKdTree {
+ public:
+  BoruvkaKdTree(const std::vector<Point2>& pts, const std::vector<double>& core)
+      : n_(static_cast<std::uint32_t>(pts.size())), perm_(n_) {
+    std::iota(perm_.begin(), perm_.end(), 0u);
+    nodes_.reserve(2 * (n_ / kLeafSize + 1));
+    xs_.resize(n_);
+    ys_.resize(n_);
+    cores_.resize(n_);
+    pts_ = &pts;
+    core_ = &core;
+    build(0, n_);
+    for (std::uint32_t k = 0; k < n_; ++k) {
+      xs_[k] = pts[perm_[k]].x;
+      ys_[k] = pts[perm_[k]].y;
+      cores_[k] = core[perm_[k]];
+    }
+  }
+
+  std::vector<MstEdge> run() {
+    std::vector<MstEdge> edges;
+    if (n_ < 2) return edges;
+    edges.reserve(n_ - 1);
+    UnionFind uf(n_);
+    std::vector<std::uint32_t> comp(n_);  // by tree position
+    std::vector<EdgeKey> best(n_);        // by component root (original index)
+    std::size_t components = n_;
+    while (components > 1) {
+      for (std::uint32_t k = 0; k < n_; ++k) comp[k] = uf.find(perm_[k]);
+      labelNodes(comp);
+      std::fill(best.begin(), best.end(), EdgeKey{});
+      for (std::uint32_t k = 0; k < n_; ++k) {
+        const std::uint32_t c = comp[k];
+        if (cores_[k] > best[c].w) continue;  // no edge from k can beat the component's best
+        search(k, c, comp, best[c]);
+      }
+      std::size_t merged = 0;
+      for (std::uint32_t c = 0; c < n_; ++c) {
+        if (best[c].w == kInf) continue;  // not a root, or (impossible) isolated
+        if (uf.unite(best[c].a, best[c].b)) {
+          edges.push_back(MstEdge{best[c].a, best[c].b, best[c].w});
+          ++merged;
+        }
+      }
+      if (merged == 0) break;  // defensive: cannot happen for finite input
+      components -= merged;
+    }
+    std::sort(edges.begin(), edges.end(), [](const MstEdge& x, const MstEdge& y) {
+      return keyLess(EdgeKey{x.weight, x.a, x.b}, EdgeKey{y.weight, y.a, y.b});
+    });
+    return edges;
+  }
+
+ private:
+  static constexpr std::uint32_t kLeafSize = 16;
+  struct Node {
+    std::uint32_t lo, hi;  // range in perm_
+    std::int32_t left = -1, right = -1;
+    double min_x, min_y, max_x, max_y;
+    double min_core;
+    std::uint32_t comp;  // component of all its points, or kMixed
+  };
+  static constexpr std::uint32_t kMixed = std::numeric_limits<std::uint32_t>::max();
+
+  std::int32_t build(std::uint32_t lo, std::uint32_t hi) {
+    Node nd;
+    nd.lo = lo;
+    nd.hi = hi;
+    nd.min_x = nd.min_y = kInf;
+    nd.max_x = nd.max_y = -kInf;
+    nd.min_core = kInf;
+    nd.comp = kMixed;
+    for (std::uint32_t k = lo; k < hi; ++k) {
+      const Point2& p = (*pts_)[perm_[k]];
+      nd.min_x = std::min(nd.min_x, p.x);
+      nd.max_x = std::max(nd.max_x, p.x);
+      nd.min_y = std::min(nd.min_y, p.y);
+      nd.max_y = std::max(nd.max_y, p.y);
+      nd.min_core = std::min(nd.min_core, (*core_)[perm_[k]]);
+    }
+    const auto id = static_cast<std::int32_t>(nodes_.size());
+    nodes_.push_back(nd);
+    if (hi - lo > kLeafSize) {
+      const bool split_x = (nd.max_x - nd.min_x) >= (nd.max_y - nd.min_y);
+      const std::uint32_t mid = lo + (hi - lo) / 2;
+      std::nth_element(perm_.begin() + lo, perm_.begin() + mid, perm_.begin() + hi,
+                       [&](std::uint32_t a, std::uint32_t b) {
+                         const Point2& pa = (*pts_)[a];
+                         const Point2& pb = (*pts_)[b];
+                         const double va = split_x ? pa.x : pa.y, vb = split_x ? pb.x : pb.y;
+                         return va < vb || (va == vb && a < b);
+                       });
+      const std::int32_t l = build(lo, mid);
+      const std::int32_t r = build(mid, hi);
+      nodes_[id].left = l;
+      nodes_[id].right = r;
+    }
+    return id;
+  }
+
+  // Children have larger ids than parents: one reverse sweep labels bottom-up.
+  void labelNodes(const std::vector<std::uint32_t>& comp) {
+    for (std::size_t i = nodes_.size(); i-- > 0;) {
+      Node& nd = nodes_[i];
+      if (nd.left < 0) {
+        std::uint32_t c = comp[nd.lo];
+        for (std::uint32_t k = nd.lo + 1; k < nd.hi && c != kMixed; ++k) {
+          if (comp[k] != c) c = kMixed;
+        }
+        nd.comp = c;
+      } else {
+        const std::uint32_t cl = nodes_[nd.left].comp, cr = nodes_[nd.right].comp;
+        nd.comp = (cl == cr) ? cl : kMixed;
+      }
+    }
+  }
+
+  double boxDist(const Node& nd, double x, double y) const {
+    const double dx = std::max({nd.min_x - x, 0.0, x - nd.max_x});
+    const double dy = std::max({nd.min_y - y, 0.0, y - nd.max_y});
+    return std::sqrt(dx * dx + dy * dy);
+  }
+
+  void search(std::uint32_t k, std::uint32_t c, const std::vector<std::uint32_t>& comp,
+              EdgeKey& best) {
+    const double qx = xs_[k], qy = ys_[k], qc = cores_[k];
+    const std::uint32_t qi = perm_[k];
+    stack_.clear();
+    stack_.push_back(0);
+    while (!stack_.empty()) {
+      const Node& nd = nodes_[static_cast<std::size_t>(stack_.back())];
+      stack_.pop_back();
+      if (nd.comp == c) continue;
+      const double lb = std::max({qc, nd.min_core, boxDist(nd, qx, qy)});
+      if (lb > best.w) continue;
+      if (nd.left < 0) {
+        for (std::uint32_t j = nd.lo; j < nd.hi; ++j) {
+          if (comp[j] == c) continue;
+          const double w = std::max({qc, cores_[j], std::hypot(qx - xs_[j], qy - ys_[j])});
+          if (w > best.w) continue;
+          const EdgeKey key = makeKey(w, qi, perm_[j]);
+          if (keyLess(key, best)) best = key;
+        }
+        continue;
+      }
+      const Node& l = nodes_[static_cast<std::size_t>(nd.left)];
+      const Node& r = nodes_[static_cast<std::size_t>(nd.right)];
+      // Visit the nearer child first: push it last.
+      if (boxDist(l, qx, qy) <= boxDist(r, qx, qy)) {
+        stack_.push_back(nd.right);
+        stack_.push_back(nd.left);
+      } else {
+        stack_.push_back(nd.left);
+        stack_.push_back(nd.right);
+      }
+    }
+  }
+
+  std::uint32_t n_;
+  std::vector<std::uint32_t> perm_;
+  std::vector<Node> nodes_;
+  std::vector<double> xs_, ys_, cores_;
+  const std::vector<Point2>* pts_ = nullptr;
+  const std::vector<double>* core_ = nullptr;
+  std::vector<std::int32_t> stack_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Single-linkage dendrogram: leaves 0..n−1, merge m is node n + m.
+struct Dendrogram {
+  std::vector<std::uint32_t> left, right, size;
+  std::vector<double> distance;
+};
+
+Dendrogram singleLinkage(std::size_t n, const std::vector<MstEdge>& mst_sorted) {
+  Dendrogram d;
+  const std::size_t m = mst_sorted.size();
+  d.left.resize(m);
+  d.right.resize(m);
+  d.size.resize(m);
+  d.distance.resize(m);
+  UnionFind uf(n);
+  std::vector<std::uint32_t> node_of_root(n);
+  std::iota(node_of_root.begin(), node_of_root.end(), 0u);
+  auto node_size = [&](std::uint32_t node) { return node < n ? 1u : d.size[node - n]; };
+  for (std::size_t i = 0; i < m; ++i) {
+    const auto& e = mst_sorted[i];
+    const std::uint32_t ra = uf.find(e.a), rb = uf.find(e.b);
+    const std::uint32_t na = node_of_root[ra], nb = node_of_root[rb];
+    d.left[i] = na;
+    d.right[i] = nb;
+    d.distance[i] = e.weight;
+    d.size[i] = node_size(na) + node_size(nb);
+    uf.unite(ra, rb);
+    node_of_root[uf.find(ra)] = static_cast<std::uint32_t>(n + i);
+  }
+  return d;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+std::vector<double> coreDistances(const std::vector<Point2>& points, int min_samples) {
+  const std::size_t n = points.size();
+  std::vector<double> core(n, 0.0);
+  if (n == 0) return core;
+  const std::size_t k =
+      std::min<std::size_t>(static_cast<std::size_t>(std::max(min_samples, 1)), n);
+  if (k == 1) return core;  // the point itself
+  PointCloudAdaptor adaptor{points};
+  NanoKdTree tree(2, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  std::vector<std::uint32_t> idx(k);
+  std::vector<double> d2(k);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double q[2] = {points[i].x, points[i].y};
+    const std::size_t found = tree.knnSearch(q, k, idx.data(), d2.data());
+    core[i] = std::sqrt(d2[found - 1]);
+  }
+  return core;
+}
+
+std::vector<MstEdge> mutualReachabilityMst(const std::vector<Point2>& points,
+                                           const std::vector<double>& core_distances,
+                                           MstAlgorithm algorithm) {
+  if (core_distances.size() != points.size()) {
+    throw std::invalid_argument("mutualReachabilityMst: one core distance per point");
+  }
+  if (algorithm == MstAlgorithm::kAuto) {
+    algorithm = points.size() < 512 ? MstAlgorithm::kPrim : MstAlgorithm::kBoruvkaKdTree;
+  }
+  std::vector<MstEdge> edges;
+  if (algorithm == MstAlgorithm::kPrim) {
+    edges = primMst(points, core_distances);
+    std::sort(edges.begin(), edges.end(), [](const MstEdge& x, const MstEdge& y) {
+      return keyLess(EdgeKey{x.weight, x.a, x.b}, EdgeKey{y.weight, y.a, y.b});
+    });
+  } else {
+    edges = BoruvkaKdTree(points, core_distances).run();
+  }
+  return edges;
+}
+
+std::vector<CondensedEntry> condensedTree(std::size_t n, const std::vector<MstEdge>& mst_sorted,
+                                          int min_cluster_size, double distance_floor_m) {
+  std::vector<CondensedEntry> out;
+  if (n < 2 || mst_sorted.size() + 1 != n) return out;
+  const Dendrogram d = singleLinkage(n, mst_sorted);
+  const auto mcs = static_cast<std::uint32_t>(min_cluster_size);
+  auto size_of = [&](std::uint32_t node) { return node < n ? 1u : d.size[node - n]; };
+  auto lambda_of = [&](std::uint32_t node) {
+    return 1.0 / std::max(d.distance[node - n], distance_floor_m);
+  };
+  // Every point under `node` leaves `cluster` at `lambda`.
+  std::vector<std::uint32_t> leaf_stack;
+  auto fall_out = [&](std::uint32_t node, int cluster, double lambda) {
+    leaf_stack.assign(1, node);
+    while (!leaf_stack.empty()) {
+      const std::uint32_t v = leaf_stack.back();
+      leaf_stack.pop_back();
+      if (v < n) {
+        out.push_back(CondensedEntry{cluster, static_cast<int>(v), false, lambda, 1});
+      } else {
+        leaf_stack.push_back(d.right[v - n]);
+        leaf_stack.push_back(d.left[v - n]);
+      }
+    }
+  };
+  int next_cluster = 1;
+  struct Work {
+    std::uint32_t node;
+    int cluster;
+  };
+  std::vector<Work> work{{static_cast<std::uint32_t>(2 * n - 2), 0}};
+  while (!work.empty()) {
+    const Work w = work.back();
+    work.pop_back();
+    std::uint32_t node = w.node;
+    while (true) {
+      if (node < n) {  // a lone point still in the cluster (only when min_cluster_size ≤ 1)
+        out.push_back(CondensedEntry{w.cluster, static_cast<int>(node), false, kInf, 1});
+        break;
+      }
+      const std::uint32_t l = d.left[node - n], r = d.right[node - n];
+      const double lambda = lambda_of(node);
+      const std::uint32_t sl = size_of(l), sr = size_of(r);
+      if (sl >= mcs && sr >= mcs) {
+        const int cl = next_cluster++, cr = next_cluster++;
+        out.push_back(CondensedEntry{w.cluster, cl, true, lambda, sl});
+        out.push_back(CondensedEntry{w.cluster, cr, true, lambda, sr});
+        work.push_back(Work{r, cr});
+        work.push_back(Work{l, cl});
+        break;
+      }
+      if (sl < mcs && sr < mcs) {
+        fall_out(l, w.cluster, lambda);
+        fall_out(r, w.cluster, lambda);
+        break;
+      }
+      // One side too small: its points leave, the cluster carries on in the other side.
+      if (sl >= mcs) {
+        fall_out(r, w.cluster, lambda);
+        node = l;
+      } else {
+        fall_out(l, w.cluster, lambda);
+        node = r;
+      }
+    }
+  }
+  return out;
+}
+
+namespace {
+
+// Labels from a condensed tree. Fills labels/probabilities/stabilities/num_clusters.
+void selectAndLabel(std::size_t n, const std::vector<CondensedEntry>& tree, const HdbscanParams& p,
+                    HdbscanResult& res) {
+  res.labels.assign(n, -1);
+  res.probabilities.assign(n, 0.0);
+  res.stabilities.clear();
+  res.num_clusters = 0;
+  if (tree.empty()) return;
+  int num_c = 1;
+  for (const auto& e : tree) {
+    if (e.child_is_cluster) num_c = std::max(num_c, e.child + 1);
+  }
+  std::vector<int> parent(num_c, -1);
+  std::vector<double> birth(num_c, 0.0), stability(num_c, 0.0);
+  std::vector<std::vector<int>> children(num_c);
+  std::vector<int> fell_from(n, -1);
+  std::vector<double> point_lambda(n, 0.0);
+  for (const auto& e : tree) {
+    if (e.child_is_cluster) {
+      parent[e.child] = e.parent;
+      birth[e.child] = e.lambda;
+      children[e.parent].push_back(e.child);
+    } else {
+      fell_from[e.child] = e.parent;
+      point_lambda[e.child] = e.lambda;
+    }
+  }
+  for (const auto& e : tree) {
+    stability[e.parent] += (e.lambda - birth[e.parent]) * static_cast<double>(e.size);
+  }
+
+  std::vector<char> selected(num_c, 0);
+  const int first = p.allow_single_cluster ? 0 : 1;
+  if (p.selection == ClusterSelection::kLeaf) {
+    for (int c = first; c < num_c; ++c) selected[c] = children[c].empty() ? 1 : 0;
+  } else {
+    std::vector<double> value = stability;
+    for (int c = num_c - 1; c >= first; --c) {
+      if (children[c].empty()) {
+        selected[c] = 1;
+        continue;
+      }
+      double sub = 0.0;
+      for (int ch : children[c]) sub += value[ch];
+      if (sub > stability[c]) {
+        value[c] = sub;
+      } else {
+        selected[c] = 1;
+      }
+    }
+  }
+  // Top-down: a cluster is final when selected and no ancestor is; sel_anc = its final cluster.
+  std::vector<int> sel_anc(num_c, -1);
+  for (int c = 0; c < num_c; ++c) {  // parents have smaller ids
+    const int up = c == 0 ? -1 : sel_anc[parent[c]];
+    sel_anc[c] = up >= 0 ? up : (selected[c] ? c : -1);
+  }
+  std::vector<int> label_of(num_c, -1);
+  for (int c = 0; c < num_c; ++c) {
+    if (sel_anc[c] == c) {
+      label_of[c] = res.num_clusters++;
+      res.stabilities.push_back(stability[c]);
+    }
+  }
+  double root_max_lambda = 0.0;
+  for (const auto& e : tree) {
+    if (e.parent == 0) root_max_lambda = std::max(root_max_lambda, e.lambda);
+  }
+  std::vector<double> max_lambda(static_cast<std::size_t>(res.num_clusters), 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (fell_from[i] < 0) continue;
+    const int s = sel_anc[fell_from[i]];
+    if (s < 0) continue;
+    if (s == 0 && fell_from[i] == 0) {  // left the root directly, the root being the cluster
+      const bool member = p.root_member_max_distance_m > 0.0
+                              ? point_lambda[i] >= 1.0 / p.root_member_max_distance_m
+                              : point_lambda[i] >= root_max_lambda;
+      if (!member) continue;
+    }
+    const int lab = label_of[s];
+    res.labels[i] = lab;
+    max_lambda[lab] = std::max(max_lambda[lab], point_lambda[i]);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const int lab = res.labels[i];
+    if (lab < 0) continue;
+    const double ml = max_lambda[lab];
+    res.probabilities[i] = (std::isinf(ml) || ml <= 0.0) ? 1.0 : std::min(point_lambda[i], ml) / ml;
+  }
+}
+
+HdbscanResult clusterAll(const std::vector<Point2>& pts, int mcs, int ms, const HdbscanParams& p,
+                         std::vector<double>* core_out) {
+  HdbscanResult res;
+  const std::size_t n = pts.size();
+  res.clustered_points = n;
+  res.labels.assign(n, -1);
+  res.probabilities.assign(n, 0.0);
+  std::vector<double> core = coreDistances(pts, ms);
+  if (n >= 2 && n >= static_cast<std::size_t>(mcs)) {
+    const auto mst = mutualReachabilityMst(pts, core, p.mst);
+    const auto tree = condensedTree(n, mst, mcs, p.distance_floor_m);
+    selectAndLabel(n, tree, p, res);
+  }
+  if (core_out) *core_out = std::move(core);
+  return res;
+}
+
+}  // namespace
+
+HdbscanResult hdbscan(const std::vector<Point2>& points, const HdbscanParams& params) {
+  if (params.min_cluster_size < 2) {
+    throw std::invalid_argument("hdbscan: min_cluster_size must be >= 2");
+  }
+  if (params.min_samples < 0) throw std::invalid_argument("hdbscan: min_samples must be >= 0");
+  if (!(params.distance_floor_m > 0.0)) {
+    throw std::invalid_argument("hdbscan: distance_floor_m must be > 0");
+  }
+  for (const auto& pt : points) {
+    if (!std::isfinite(pt.x) || !std::isfinite(pt.y)) {
+      throw std::invalid_argument("hdbscan: non-finite point");
+    }
+  }
+  const int mcs = params.min_cluster_size;
+  const int ms = params.min_samples == 0 ? mcs : params.min_samples;
+  const std::size_t n = points.size();
+  if (params.max_points == 0 || n <= params.max_points) {
+    return clusterAll(points, mcs, ms, params, nullptr);
+  }
+
+  // Deterministic subsample: every (n/m)-th point in input order.
+  const std::size_t m = std::max<std::size_t>(params.max_points, 2);
+  std::vector<Point2> sample(m);
+  std::vector<char> is_sampled(n, 0);
+  std::vector<std::size_t> sample_index(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    const std::size_t i = k * n / m;  // strictly increasing since n > m
+    sample[k] = points[i];
+    sample_index[k] = i;
+    is_sampled[i] = 1;
+  }
+  const double ratio = static_cast<double>(m) / static_cast<double>(n);
+  const int mcs_s = std::max(2, static_cast<int>(std::lround(mcs * ratio)));
+  const int ms_s = std::max(1, static_cast<int>(std::lround(ms * ratio)));
+  std::vector<double> core_s;
+  const HdbscanResult sub = clusterAll(sample, mcs_s, ms_s, params, &core_s);
+
+  HdbscanResult res;
+  res.clustered_points = m;
+  res.num_clusters = sub.num_clusters;
+  res.stabilities = sub.stabilities;
+  res.labels.assign(n, -1);
+  res.probabilities.assign(n, 0.0);
+  for (std::size_t k = 0; k < m; ++k) {
+    res.labels[sample_index[k]] = sub.labels[k];
+    res.probabilities[sample_index[k]] = sub.probabilities[k];
+  }
+  PointCloudAdaptor adaptor{sample};
+  NanoKdTree tree(2, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  for (std::size_t i = 0; i < n; ++i) {
+    if (is_sampled[i]) continue;
+    const double q[2] = {points[i].x, points[i].y};
+    std::uint32_t j = 0;
+    double d2 = 0.0;
+    tree.knnSearch(q, 1, &j, &d2);
+    if (sub.labels[j] >= 0 && std::sqrt(d2) <= core_s[j]) {
+      res.labels[i] = sub.labels[j];
+      res.probabilities[i] = sub.probabilities[j];
+    }
+  }
+  return res;
+}
+
+}  // namespace rdogm::cluster

@@ -1,0 +1,414 @@
+// HDBSCAN* (rdogm_hdbscan) and the minimum-area oriented box.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <set>
+
+#include "rdogm/cluster/hdbscan.hpp"
+#include "rdogm/cluster/oriented_box.hpp"
+
+namespace rdogm::cluster {
+namespace {
+
+constexpr double kTol = 1e-9;
+
+// Portable deterministic random numbers (no dependence on <random> distributions).
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed) : s_(seed * 0x9E3779B97F4A7C15ull + 1) {}
+  double uniform() {  // [0, 1)
+    s_ ^= s_ << 13;
+    s_ ^= s_ >> 7;
+    s_ ^= s_ << 17;
+    return static_cast<double>(s_ >> 11) * (1.0 / 9007199254740992.0);
+  }
+  double normal() {
+    const double u1 = std::max(uniform(), 1e-300), u2 = uniform();
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+  }
+
+ private:
+  std::uint64_t s_;
+};
+
+void addBlob(std::vector<Point2>& pts, Rng& rng, double cx, double cy, double sigma, int n) {
+  for (int i = 0; i < n; ++i) pts.push_back({cx + sigma * rng.normal(), cy + sigma * rng.normal()});
+}
+
+double mstWeight(const std::vector<MstEdge>& e) {
+  double s = 0.0;
+  for (const auto& x : e) s += x.weight;
+  return s;
+}
+
+// The dominant label of points [lo, hi) and its share.
+std::pair<int, double> dominant(const std::vector<int>& labels, std::size_t lo, std::size_t hi) {
+  std::map<int, int> count;
+  for (std::size_t i = lo; i < hi; ++i) ++count[labels[i]];
+  int best = -1, best_n = -1;
+  for (const auto& [l, c] : count) {
+    if (l >= 0 && c > best_n) {
+      best = l;
+      best_n = c;
+    }
+  }
+  return {best, static_cast<double>(std::max(best_n, 0)) / static_cast<double>(hi - lo)};
+}
+
+TEST(HdbscanHandExample, CoreDistancesAndMstOfALine) {
+  // x = 0, 1, 2, 3, 10; min_samples = 2 (the point itself + its nearest neighbour).
+  const std::vector<Point2> pts{{0, 0}, {1, 0}, {2, 0}, {3, 0}, {10, 0}};
+  const auto core = coreDistances(pts, 2);
+  ASSERT_EQ(core.size(), 5u);
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(core[i], 1.0, kTol);
+  EXPECT_NEAR(core[4], 7.0, kTol);
+  const auto mst = mutualReachabilityMst(pts, core, MstAlgorithm::kPrim);
+  ASSERT_EQ(mst.size(), 4u);
+  EXPECT_NEAR(mstWeight(mst), 1 + 1 + 1 + 7, kTol);
+  EXPECT_EQ(mst.back().a, 3u);
+  EXPECT_EQ(mst.back().b, 4u);
+  EXPECT_NEAR(mst.back().weight, 7.0, kTol);
+}
+
+TEST(HdbscanHandExample, OneDenseRunAndAnOutlier) {
+  // Never splits into two groups of ≥ 2: only the root is a cluster candidate.
+  const std::vector<Point2> pts{{0, 0}, {1, 0}, {2, 0}, {3, 0}, {10, 0}};
+  HdbscanParams p;
+  p.min_cluster_size = 2;
+  p.min_samples = 2;
+  auto r = hdbscan(pts, p);
+  EXPECT_EQ(r.num_clusters, 0);  // the root is not allowed by default
+  for (int l : r.labels) EXPECT_EQ(l, -1);
+  p.allow_single_cluster = true;
+  r = hdbscan(pts, p);
+  ASSERT_EQ(r.num_clusters, 1);
+  EXPECT_EQ(r.labels, (std::vector<int>{0, 0, 0, 0, -1}));  // 10 leaves the root at λ = 1/7 < 1
+  // Root stability: 4 points at λ = 1 and one at λ = 1/7.
+  EXPECT_NEAR(r.stabilities[0], 4.0 + 1.0 / 7.0, kTol);
+  p.root_member_max_distance_m = 8.0;
+  r = hdbscan(pts, p);
+  EXPECT_EQ(r.labels, (std::vector<int>{0, 0, 0, 0, 0}));
+}
+
+TEST(HdbscanHandExample, TwoGroupsStabilitiesByHand) {
+  // x = 0, 1 | 10, 11, 12; min_samples = 1 (single linkage), min_cluster_size = 2.
+  // Root splits at d = 9 (λ = 1/9) into {0, 1} and {10, 11, 12}; all points leave at λ = 1.
+  // Stabilities: 2 (1 − 1/9) = 16/9 and 3 (1 − 1/9) = 24/9; root 5/9 < 40/9.
+  const std::vector<Point2> pts{{0, 0}, {1, 0}, {10, 0}, {11, 0}, {12, 0}};
+  HdbscanParams p;
+  p.min_cluster_size = 2;
+  p.min_samples = 1;
+  p.allow_single_cluster = true;  // the root still loses on stability
+  const auto r = hdbscan(pts, p);
+  ASSERT_EQ(r.num_clusters, 2);
+  EXPECT_EQ(r.labels, (std::vector<int>{0, 0, 1, 1, 1}));
+  EXPECT_NEAR(r.stabilities[0], 16.0 / 9.0, kTol);
+  EXPECT_NEAR(r.stabilities[1], 24.0 / 9.0, kTol);
+  for (double pr : r.probabilities) EXPECT_NEAR(pr, 1.0, kTol);
+
+  const auto core = coreDistances(pts, 1);
+  const auto tree = condensedTree(5, mutualReachabilityMst(pts, core), 2);
+  int cluster_entries = 0;
+  for (const auto& e : tree) {
+    if (e.child_is_cluster) {
+      ++cluster_entries;
+      EXPECT_EQ(e.parent, 0);
+      EXPECT_NEAR(e.lambda, 1.0 / 9.0, kTol);
+    } else {
+      EXPECT_NE(e.parent, 0);
+      EXPECT_NEAR(e.lambda, 1.0, kTol);
+    }
+  }
+  EXPECT_EQ(cluster_entries, 2);
+  EXPECT_EQ(tree.size(), 7u);
+}
+
+TEST(Hdbscan, TwoSeparatedBlobsAndNoise) {
+  Rng rng(1);
+  std::vector<Point2> pts;
+  addBlob(pts, rng, 0, 0, 0.5, 200);   // [0, 200)
+  addBlob(pts, rng, 20, 0, 0.5, 150);  // [200, 350)
+  while (pts.size() < 380) {           // [350, 380): sparse noise, away from the blobs
+    const Point2 q{-20 + 60 * rng.uniform(), -20 + 40 * rng.uniform()};
+    if (std::hypot(q.x, q.y) > 6 && std::hypot(q.x - 20, q.y) > 6) pts.push_back(q);
+  }
+  HdbscanParams p;
+  p.min_cluster_size = 10;
+  p.min_samples = 5;
+  const auto r = hdbscan(pts, p);
+  ASSERT_EQ(r.num_clusters, 2);
+  const auto [la, sa] = dominant(r.labels, 0, 200);
+  const auto [lb, sb] = dominant(r.labels, 200, 350);
+  EXPECT_NE(la, lb);
+  EXPECT_GE(sa, 0.95);
+  EXPECT_GE(sb, 0.95);
+  for (std::size_t i = 0; i < 200; ++i) EXPECT_NE(r.labels[i], lb);
+  for (std::size_t i = 200; i < 350; ++i) EXPECT_NE(r.labels[i], la);
+  // Scattered points are noise, or (HDBSCAN* semantics: a point that leaves a selected cluster is
+  // its member) weak members far below the blob cores.
+  int noise = 0;
+  for (std::size_t i = 350; i < 380; ++i) {
+    noise += r.labels[i] == -1;
+    EXPECT_LT(r.probabilities[i], 0.3) << i;
+  }
+  EXPECT_GE(noise, 10);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    EXPECT_GE(r.probabilities[i], 0.0);
+    EXPECT_LE(r.probabilities[i], 1.0);
+    if (r.labels[i] < 0) {
+      EXPECT_EQ(r.probabilities[i], 0.0);
+    }
+  }
+}
+
+TEST(Hdbscan, SingleBlobIsOneClusterWhenTheRootIsAllowed) {
+  Rng rng(2);
+  std::vector<Point2> pts;
+  addBlob(pts, rng, 5, -3, 0.8, 300);
+  HdbscanParams p;
+  p.min_cluster_size = 15;
+  p.allow_single_cluster = true;
+  p.root_member_max_distance_m = 1.0;
+  const auto r = hdbscan(pts, p);
+  ASSERT_EQ(r.num_clusters, 1);
+  const auto [l, share] = dominant(r.labels, 0, 300);
+  EXPECT_EQ(l, 0);
+  EXPECT_GE(share, 0.95);  // the Gaussian's far tail leaves the root beyond 1 m: noise
+}
+
+TEST(Hdbscan, MinClusterSizeIsRespected) {
+  Rng rng(3);
+  std::vector<Point2> pts;
+  addBlob(pts, rng, 0, 0, 0.3, 8);  // too small for min_cluster_size 10
+  addBlob(pts, rng, 30, 0, 0.3, 40);
+  addBlob(pts, rng, 0, 30, 0.3, 25);
+  addBlob(pts, rng, 30, 30, 0.3, 12);
+  HdbscanParams p;
+  p.min_cluster_size = 10;
+  p.min_samples = 4;
+  const auto r = hdbscan(pts, p);
+  std::map<int, int> sizes;
+  for (int l : r.labels) {
+    if (l >= 0) ++sizes[l];
+  }
+  EXPECT_EQ(static_cast<int>(sizes.size()), r.num_clusters);
+  for (const auto& [l, s] : sizes) EXPECT_GE(s, 10) << "cluster " << l;
+  // The 8-point blob is no cluster of its own: noise, or weak members of a bigger cluster.
+  for (int i = 0; i < 8; ++i) {
+    if (r.labels[i] >= 0) {
+      EXPECT_GT(sizes[r.labels[i]], 8 + 10);
+    }
+  }
+  EXPECT_EQ(r.num_clusters, 3);
+}
+
+TEST(Hdbscan, LeafSelectionGivesTheFinestClusters) {
+  // Two pairs of close blobs: EOM may keep each pair, leaf returns all four.
+  Rng rng(4);
+  std::vector<Point2> pts;
+  addBlob(pts, rng, 0, 0, 0.2, 40);
+  addBlob(pts, rng, 2.5, 0, 0.2, 40);
+  addBlob(pts, rng, 40, 0, 0.2, 40);
+  addBlob(pts, rng, 42.5, 0, 0.2, 40);
+  HdbscanParams p;
+  p.min_cluster_size = 10;
+  p.selection = ClusterSelection::kLeaf;
+  const auto r = hdbscan(pts, p);
+  EXPECT_EQ(r.num_clusters, 4);
+  std::set<int> dom;
+  for (int b = 0; b < 4; ++b) dom.insert(dominant(r.labels, 40 * b, 40 * b + 40).first);
+  EXPECT_EQ(dom.size(), 4u);
+}
+
+TEST(Hdbscan, IsDeterministic) {
+  Rng rng(5);
+  std::vector<Point2> pts;
+  for (int b = 0; b < 6; ++b) addBlob(pts, rng, 10.0 * b, 3.0 * (b % 2), 0.6, 120);
+  HdbscanParams p;
+  p.min_cluster_size = 12;
+  const auto a = hdbscan(pts, p);
+  const auto b = hdbscan(pts, p);
+  EXPECT_EQ(a.labels, b.labels);
+  EXPECT_EQ(a.probabilities, b.probabilities);
+  EXPECT_EQ(a.stabilities, b.stabilities);
+}
+
+TEST(Hdbscan, BoruvkaAndPrimBuildTheSameTreeEvenWithTies) {
+  // Integer grid points with duplicates: many equal mutual-reachability distances.
+  Rng rng(6);
+  std::vector<Point2> pts;
+  for (int i = 0; i < 1500; ++i) {
+    pts.push_back({std::floor(40 * rng.uniform()), std::floor(40 * rng.uniform())});
+  }
+  for (int k : {1, 3, 7}) {
+    const auto core = coreDistances(pts, k);
+    const auto prim = mutualReachabilityMst(pts, core, MstAlgorithm::kPrim);
+    const auto boruvka = mutualReachabilityMst(pts, core, MstAlgorithm::kBoruvkaKdTree);
+    ASSERT_EQ(prim.size(), pts.size() - 1);
+    ASSERT_EQ(boruvka.size(), prim.size());
+    EXPECT_NEAR(mstWeight(prim), mstWeight(boruvka), 1e-6);
+    for (std::size_t i = 0; i < prim.size(); ++i) {
+      ASSERT_EQ(prim[i].a, boruvka[i].a) << "k=" << k << " edge " << i;
+      ASSERT_EQ(prim[i].b, boruvka[i].b);
+      ASSERT_EQ(prim[i].weight, boruvka[i].weight);
+    }
+  }
+}
+
+TEST(Hdbscan, DuplicatePointsStayFinite) {
+  std::vector<Point2> pts(30, Point2{1, 1});
+  for (int i = 0; i < 30; ++i) pts.push_back({10.0 + 0.1 * i, 0});
+  HdbscanParams p;
+  p.min_cluster_size = 5;
+  const auto r = hdbscan(pts, p);
+  EXPECT_EQ(r.num_clusters, 2);
+  for (double s : r.stabilities) EXPECT_TRUE(std::isfinite(s));
+  EXPECT_EQ(dominant(r.labels, 0, 30).second, 1.0);
+}
+
+TEST(Hdbscan, DegenerateInputs) {
+  HdbscanParams p;
+  EXPECT_EQ(hdbscan({}, p).num_clusters, 0);
+  const auto one = hdbscan({{1, 2}}, p);
+  EXPECT_EQ(one.labels, std::vector<int>{-1});
+  const auto few = hdbscan({{0, 0}, {0.1, 0}, {0.2, 0}}, p);  // fewer than min_cluster_size
+  EXPECT_EQ(few.labels, (std::vector<int>{-1, -1, -1}));
+  p.min_cluster_size = 1;
+  EXPECT_THROW(hdbscan({{0, 0}}, p), std::invalid_argument);
+  p.min_cluster_size = 5;
+  EXPECT_THROW(hdbscan({{0, std::nan("")}}, p), std::invalid_argument);
+}
+
+TEST(Hdbscan, SubsamplingCapsTheTreeAndKeepsMembership) {
+  Rng rng(7);
+  std::vector<Point2> pts;
+  addBlob(pts, rng, 0, 0, 1.0, 12000);
+  addBlob(pts, rng, 15, 5, 1.0, 8000);
+  HdbscanParams p;
+  p.min_cluster_size = 50;
+  p.max_points = 3000;
+  const auto r = hdbscan(pts, p);
+  EXPECT_EQ(r.clustered_points, 3000u);
+  ASSERT_EQ(r.num_clusters, 2);
+  const auto [la, sa] = dominant(r.labels, 0, 12000);
+  const auto [lb, sb] = dominant(r.labels, 12000, 20000);
+  EXPECT_NE(la, lb);
+  EXPECT_GE(sa, 0.9);
+  EXPECT_GE(sb, 0.9);
+}
+
+// A DOGM-like frame: objects as dense particle blobs of different sizes, plus scattered particles.
+std::vector<Point2> dogmLikeParticles(std::size_t n, std::uint64_t seed) {
+  Rng rng(seed);
+  std::vector<Point2> pts;
+  const std::size_t objects = 12;
+  const std::size_t per = (n * 9 / 10) / objects;
+  for (std::size_t o = 0; o < objects; ++o) {
+    const double cx = -40 + 80 * rng.uniform(), cy = -40 + 80 * rng.uniform();
+    const double len = 0.5 + 4.0 * rng.uniform(), wid = 0.5 + 1.5 * rng.uniform();
+    for (std::size_t i = 0; i < per; ++i) {
+      pts.push_back({cx + len * (rng.uniform() - 0.5), cy + wid * (rng.uniform() - 0.5)});
+    }
+  }
+  while (pts.size() < n) pts.push_back({-50 + 100 * rng.uniform(), -50 + 100 * rng.uniform()});
+  return pts;
+}
+
+TEST(HdbscanTiming, OneToTenThousandPoints) {
+  HdbscanParams p;
+  p.min_cluster_size = 20;
+  p.min_samples = 10;
+  for (std::size_t n : {1000u, 5000u, 10000u}) {
+    const auto pts = dogmLikeParticles(n, 11 + n);
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto r = hdbscan(pts, p);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("hdbscan n=%zu: %.1f ms, %d clusters\n", n, ms, r.num_clusters);
+    EXPECT_GE(r.num_clusters, 8);
+    EXPECT_LT(ms, 5000.0);  // generous: a guard against an O(n²) regression on a busy machine
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+double bruteMinArea(const std::vector<Point2>& pts) {
+  const auto h = convexHull(pts);
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < h.size(); ++i) {
+    const Point2 a = h[i], b = h[(i + 1) % h.size()];
+    const double len = std::hypot(b.x - a.x, b.y - a.y);
+    const double ux = (b.x - a.x) / len, uy = (b.y - a.y) / len;
+    double umin = 1e300, umax = -1e300, vmin = 1e300, vmax = -1e300;
+    for (const auto& q : h) {
+      const double u = ux * q.x + uy * q.y, v = -uy * q.x + ux * q.y;
+      umin = std::min(umin, u);
+      umax = std::max(umax, u);
+      vmin = std::min(vmin, v);
+      vmax = std::max(vmax, v);
+    }
+    best = std::min(best, (umax - umin) * (vmax - vmin));
+  }
+  return best;
+}
+
+TEST(OrientedBox, RecoversARotatedRectangle) {
+  const double yaw = 0.5, c = std::cos(yaw), s = std::sin(yaw);
+  std::vector<Point2> pts;
+  Rng rng(8);
+  for (const auto& corner :
+       {Point2{2, 0.75}, Point2{-2, 0.75}, Point2{-2, -0.75}, Point2{2, -0.75}}) {
+    pts.push_back({10 + c * corner.x - s * corner.y, 5 + s * corner.x + c * corner.y});
+  }
+  for (int i = 0; i < 50; ++i) {
+    const double u = 4 * (rng.uniform() - 0.5), v = 1.5 * (rng.uniform() - 0.5);
+    pts.push_back({10 + c * u - s * v, 5 + s * u + c * v});
+  }
+  const auto b = minAreaRect(pts);
+  EXPECT_NEAR(b.length_m, 4.0, 1e-9);
+  EXPECT_NEAR(b.width_m, 1.5, 1e-9);
+  EXPECT_NEAR(b.yaw_rad, yaw, 1e-9);
+  EXPECT_NEAR(b.cx_m, 10.0, 1e-9);
+  EXPECT_NEAR(b.cy_m, 5.0, 1e-9);
+}
+
+TEST(OrientedBox, MatchesBruteForceOnRandomSets) {
+  Rng rng(9);
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<Point2> pts;
+    const int n = 3 + trial % 40;
+    for (int i = 0; i < n; ++i) pts.push_back({10 * rng.normal(), 3 * rng.normal()});
+    const auto b = minAreaRect(pts);
+    EXPECT_NEAR(b.length_m * b.width_m, bruteMinArea(pts), 1e-9 * (1 + bruteMinArea(pts)));
+    EXPECT_GE(b.length_m, b.width_m);
+    EXPECT_GT(b.yaw_rad, -M_PI / 2);
+    EXPECT_LE(b.yaw_rad, M_PI / 2);
+    // Every point inside the box (with a tolerance).
+    const double c = std::cos(b.yaw_rad), s = std::sin(b.yaw_rad);
+    for (const auto& q : pts) {
+      const double u = c * (q.x - b.cx_m) + s * (q.y - b.cy_m);
+      const double v = -s * (q.x - b.cx_m) + c * (q.y - b.cy_m);
+      EXPECT_LE(std::abs(u), b.length_m / 2 + 1e-9);
+      EXPECT_LE(std::abs(v), b.width_m / 2 + 1e-9);
+    }
+  }
+}
+
+TEST(OrientedBox, DegenerateInputs) {
+  EXPECT_EQ(minAreaRect({}).length_m, 0.0);
+  auto b = minAreaRect({{3, 4}, {3, 4}});
+  EXPECT_EQ(b.length_m, 0.0);
+  EXPECT_EQ(b.cx_m, 3.0);
+  b = minAreaRect({{0, 0}, {1, 1}, {2, 2}, {3, 3}});  // collinear
+  EXPECT_NEAR(b.length_m, std::sqrt(18.0), kTol);
+  EXPECT_NEAR(b.width_m, 0.0, kTol);
+  EXPECT_NEAR(b.yaw_rad, M_PI / 4, kTol);
+  EXPECT_NEAR(b.cx_m, 1.5, kTol);
+  EXPECT_EQ(convexHull({{0, 0}, {1, 0}, {2, 0}, {1, 1}}).size(), 3u);  // collinear point dropped
+}
+
+}  // namespace
+}  // namespace rdogm::cluster
