@@ -270,6 +270,27 @@ TEST(Hdbscan, DuplicatePointsStayFinite) {
   EXPECT_EQ(dominant(r.labels, 0, 30).second, 1.0);
 }
 
+TEST(Hdbscan, DistanceFloorKeepsGridQuantisedPointsTogether) {
+  // One blob of points snapped to 0.2 m cell centres: many exact duplicates. With the default
+  // floor every stack of duplicates looks infinitely dense and becomes a tiny cluster; a floor of
+  // one cell restores the one object.
+  Rng rng(12);
+  std::vector<Point2> pts;
+  for (int i = 0; i < 3000; ++i) {
+    pts.push_back({0.2 * std::round(5 * rng.normal()), 0.2 * std::round(5 * rng.normal())});
+  }
+  HdbscanParams p;
+  p.min_cluster_size = 20;
+  p.min_samples = 10;
+  p.allow_single_cluster = true;
+  p.root_member_max_distance_m = 1.0;
+  EXPECT_GT(hdbscan(pts, p).num_clusters, 5);
+  p.distance_floor_m = 0.2;
+  const auto r = hdbscan(pts, p);
+  EXPECT_EQ(r.num_clusters, 1);
+  EXPECT_GE(dominant(r.labels, 0, pts.size()).second, 0.95);
+}
+
 TEST(Hdbscan, DegenerateInputs) {
   HdbscanParams p;
   EXPECT_EQ(hdbscan({}, p).num_clusters, 0);
