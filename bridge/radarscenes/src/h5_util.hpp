@@ -39,6 +39,9 @@ void silenceErrors();
 /// Fixed string length of the in-memory row (longer file strings are truncated by HDF5).
 constexpr int kMemStringLength = 64;
 
+/// Rows per type-conversion buffer handed to HDF5 (larger selections are converted in strips).
+constexpr std::size_t kConversionRows = 4096;
+
 /// /radar_data row in memory; HDF5 converts each file member into it by name.
 struct RadarMemRow {
   std::int64_t timestamp;

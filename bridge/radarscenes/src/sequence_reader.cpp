@@ -70,6 +70,9 @@ struct SequenceReader::Impl {
   ReadStats open_stats;
   ReadStats stats;
   std::vector<h5::RadarMemRow> buffer;
+  // Our own conversion buffers: without them HDF5 allocates and frees 1 MB per H5Dread.
+  h5::Handle dxpl;
+  std::vector<unsigned char> tconv, bkg;
 
   const SensorMount* sensor(int id) const {
     for (const auto& s : sensors) {
@@ -121,6 +124,11 @@ struct SequenceReader::Impl {
     hsize_t n = 0;
     H5Sget_simple_extent_dims(radar_space.get(), &n, nullptr);
     num_rows = n;
+    const std::size_t row_bytes = std::max(H5Tget_size(ftype.get()), sizeof(h5::RadarMemRow));
+    tconv.assign(h5::kConversionRows * row_bytes, 0);
+    bkg.assign(h5::kConversionRows * row_bytes, 0);
+    dxpl = h5::Handle(H5Pcreate(H5P_DATASET_XFER));
+    H5Pset_buffer(dxpl.get(), tconv.size(), tconv.data(), bkg.data());
   }
 
   void readScenes() {
@@ -200,7 +208,7 @@ struct SequenceReader::Impl {
     h5::Handle fspace(H5Scopy(radar_space.get()));
     H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, &start, nullptr, &count, nullptr);
     h5::Handle mspace(H5Screate_simple(1, &count, nullptr));
-    if (H5Dread(radar.get(), mem_type.get(), mspace.get(), fspace.get(), H5P_DEFAULT,
+    if (H5Dread(radar.get(), mem_type.get(), mspace.get(), fspace.get(), dxpl.get(),
                 buffer.data()) < 0) {
       throw FormatError(h5_path, "cannot read /radar_data rows [" + std::to_string(s.begin) + ", " +
                                      std::to_string(s.end) + ") (truncated or corrupt file)");

@@ -1,5 +1,6 @@
 #include "rdogm/radarscenes/writer.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -62,6 +63,8 @@ struct SequenceWriter::Impl {
   };
   std::vector<SceneOut> scenes;
   std::vector<h5::RadarMemRow> buffer;
+  h5::Handle dxpl;
+  std::vector<unsigned char> tconv, bkg;
 };
 
 SequenceWriter::SequenceWriter(const std::string& sequence_dir, const std::string& sequence_name,
@@ -91,6 +94,11 @@ SequenceWriter::SequenceWriter(const std::string& sequence_dir, const std::strin
                                   H5P_DEFAULT, dcpl.get(), H5P_DEFAULT));
   if (!m.radar.valid()) throw FormatError(m.h5_path, "cannot create /radar_data");
   m.mem_type = h5::radarMemType();
+  const std::size_t row_bytes = std::max(H5Tget_size(ftype.get()), sizeof(h5::RadarMemRow));
+  m.tconv.assign(h5::kConversionRows * row_bytes, 0);
+  m.bkg.assign(h5::kConversionRows * row_bytes, 0);
+  m.dxpl = h5::Handle(H5Pcreate(H5P_DATASET_XFER));
+  H5Pset_buffer(m.dxpl.get(), m.tconv.size(), m.tconv.data(), m.bkg.data());
 }
 
 SequenceWriter::SequenceWriter(SequenceWriter&&) noexcept = default;
@@ -154,7 +162,7 @@ void SequenceWriter::appendScan(std::int64_t timestamp_us, int sensor_id,
     const hsize_t start = m.rows, count = rows.size();
     H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, &start, nullptr, &count, nullptr);
     h5::Handle mspace(H5Screate_simple(1, &count, nullptr));
-    if (H5Dwrite(m.radar.get(), m.mem_type.get(), mspace.get(), fspace.get(), H5P_DEFAULT,
+    if (H5Dwrite(m.radar.get(), m.mem_type.get(), mspace.get(), fspace.get(), m.dxpl.get(),
                  m.buffer.data()) < 0) {
       throw FormatError(m.h5_path, "cannot write /radar_data");
     }

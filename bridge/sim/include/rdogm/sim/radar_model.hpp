@@ -1,0 +1,46 @@
+// The radar measurement model of dogm_sim: what one scan of one sensor sees.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "rdogm/common/types.hpp"
+#include "rdogm/radarscenes/writer.hpp"
+#include "rdogm/sim/rng.hpp"
+#include "rdogm/sim/sim_config.hpp"
+#include "rdogm/sim/world.hpp"
+
+namespace rdogm::sim {
+
+/// Something that reflects: a box with its (possibly zero) velocity and labels.
+struct Target {
+  TargetState state;
+  const ObjectProfile* profile = nullptr;
+  std::string track_id;  ///< "" for static structure
+};
+
+/// Per scan: reflection points sampled in azimuth over each target's sensor-facing outline (more
+/// for larger / nearer objects), kept with the profile's detection probability (lower at grazing
+/// incidence) when not shadowed by a nearer target and within the RCS-dependent range; Gaussian
+/// range, azimuth (growing towards the FOV edge) and range-rate noise; range rate = radial
+/// component of (point velocity − sensor velocity from ego speed and yaw rate); clutter and
+/// ghosts. vr_compensated, x_cc/y_cc and x_seq/y_seq follow the format-notes formulas from the
+/// measured values and the odometry-interpolated ego state.
+class RadarModel {
+ public:
+  explicit RadarModel(const RadarModelConfig& config) : config_(config) {}
+
+  /// Rows (timestamp and sensor id filled in by the writer) sorted by range.
+  std::vector<radarscenes::RadarRow> scan(const SimSensor& sensor, const EgoState& ego,
+                                          const std::vector<Target>& targets, Rng& rng) const;
+
+ private:
+  RadarModelConfig config_;
+};
+
+/// Distance along the ray (origin, unit direction) to the entry into the box, or < 0 when the ray
+/// misses. `normal_x/normal_y` receive the outward normal of the face hit.
+double rayBoxIntersection(double ox, double oy, double dx, double dy, const Box& box,
+                          double& normal_x, double& normal_y);
+
+}  // namespace rdogm::sim

@@ -1,0 +1,125 @@
+// dogm_sim: writes a simulated radar scenario as a RadarScenes-layout dataset plus exact ground
+// truth. Output is written into a temporary sibling directory and renamed into place, so a failed
+// run leaves nothing half-written.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+#include "rdogm/sim/sim_config.hpp"
+#include "rdogm/sim/simulator.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+int fail(const std::string& msg) {
+  std::cerr << "dogm_sim: " << msg << std::endl;
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "dogm_sim: simulate a radar scenario (crossing_vehicle, crossing_pedestrian, urban) and "
+      "write it as a RadarScenes-layout dataset (sensors.json, sequences.json, "
+      "sequence_1/{radar_data.h5,scenes.json,objects_gt.csv})."};
+  std::string scenario_name, out_dir, sensor_set, config_file, sensors_config_file;
+  std::uint64_t seed = 1;
+  double duration_s = 0.0;
+  app.add_option("--scenario", scenario_name,
+                 "crossing_vehicle | crossing_pedestrian | urban (config/sim/<NAME>.yaml)")
+      ->required();
+  app.add_option("--out", out_dir, "dataset directory to write (replaced if it exists)")
+      ->required();
+  app.add_option("--seed", seed, "random seed (same seed: byte-identical output)");
+  app.add_option("--duration", duration_s, "simulated seconds (default: the scenario's)");
+  app.add_option("--sensors", sensor_set, "sensor set: paper | radarscenes (default: scenario's)");
+  app.add_option("--config", config_file, "scenario YAML (default: config/sim/<scenario>.yaml)");
+  app.add_option("--sensors-config", sensors_config_file,
+                 "sensor sets / radar model YAML (default: config/sim/sensors.yaml)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::string msg = e.what();
+    for (char& c : msg) {
+      if (c == '\n') c = ' ';
+    }
+    return fail(msg + " (see --help)");
+  }
+  if (duration_s < 0.0) return fail("--duration must be > 0");
+  if (!sensor_set.empty() && sensor_set != "paper" && sensor_set != "radarscenes") {
+    return fail("--sensors must be paper or radarscenes, not '" + sensor_set + "'");
+  }
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string config_dir = rdogm::sim::defaultConfigDir();
+  if (config_file.empty()) {
+    if (scenario_name != "crossing_vehicle" && scenario_name != "crossing_pedestrian" &&
+        scenario_name != "urban") {
+      return fail("unknown scenario '" + scenario_name +
+                  "' (crossing_vehicle, crossing_pedestrian, urban, or --config FILE)");
+    }
+    config_file = config_dir + "/sim/" + scenario_name + ".yaml";
+  }
+  if (sensors_config_file.empty()) sensors_config_file = config_dir + "/sim/sensors.yaml";
+
+  const fs::path out = fs::absolute(fs::path(out_dir)).lexically_normal();
+  const fs::path parent = out.parent_path();
+  const std::string name = out.filename().string();
+  std::error_code ec;
+  if (name.empty() || name == "." || name == "..") return fail("bad --out '" + out_dir + "'");
+  if (fs::exists(out, ec) && !fs::is_directory(out, ec)) {
+    return fail("--out " + out.string() + " exists and is not a directory");
+  }
+  fs::create_directories(parent, ec);
+  if (ec) return fail("cannot create " + parent.string() + ": " + ec.message());
+  const fs::path tmp = parent / ("." + name + ".tmp-" + std::to_string(::getpid()));
+  const fs::path old = parent / ("." + name + ".old-" + std::to_string(::getpid()));
+
+  rdogm::sim::SimSummary summary;
+  std::string set_used;
+  try {
+    const auto scenario = rdogm::sim::loadScenarioConfig(config_file);
+    if (scenario.name != scenario_name) {
+      throw std::runtime_error(config_file + ": scenario is '" + scenario.name + "', not '" +
+                               scenario_name + "'");
+    }
+    const auto sensors = rdogm::sim::loadSensorsConfig(sensors_config_file);
+    set_used = sensor_set.empty() ? scenario.sensor_set : sensor_set;
+    fs::remove_all(tmp, ec);
+    fs::create_directory(tmp, ec);
+    if (ec) throw std::runtime_error("cannot create " + tmp.string() + ": " + ec.message());
+    rdogm::sim::SimOptions opt;
+    opt.sensor_set = sensor_set;
+    opt.seed = seed;
+    opt.duration_s = duration_s;
+    summary = rdogm::sim::simulateDataset(scenario, sensors, opt, tmp.string());
+    if (fs::exists(out)) fs::rename(out, old);
+    fs::rename(tmp, out);
+    fs::remove_all(old, ec);
+  } catch (const std::exception& e) {
+    fs::remove_all(tmp, ec);
+    if (!fs::exists(out, ec) && fs::exists(old, ec)) fs::rename(old, out, ec);
+    std::string msg = e.what();
+    for (char& c : msg) {
+      if (c == '\n') c = ' ';
+    }
+    return fail(msg);
+  }
+  const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf(
+      "dogm_sim: %s, sensors %s, seed %llu: %.1f s, %zu scans, %zu detections, %zu moving + %zu "
+      "static objects, %zu ground-truth rows -> %s (%.2f s)\n",
+      scenario_name.c_str(), set_used.c_str(), static_cast<unsigned long long>(seed),
+      summary.duration_s, summary.scans, summary.detections, summary.moving_objects,
+      summary.static_objects, summary.gt_rows, out.string().c_str(), run_s);
+  return 0;
+}

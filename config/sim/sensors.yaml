@@ -1,0 +1,97 @@
+# dogm_sim: sensor sets, radar measurement model and object profiles (rdogm::sim::SensorsConfig).
+# Angles in degrees in this file (keys *_deg), everything else SI.
+
+sensor_sets:
+  # The paper's test vehicle (Sec. IV-A): a smartmicro UMRR-11 long-range radar in the front and four
+  # UMRR-96 corner radars. Coverage, rates and noise are our assumptions from the public data sheets
+  # (stated in docs/simulator.md), not measured values.
+  paper:
+    - {id: 1, name: front_umrr11, x_m: 3.90, y_m: 0.00, yaw_deg: 0.0, fov_half_deg: 50.0,
+       min_range_m: 0.5, max_range_m: 160.0, rate_hz: 18.0, phase_s: 0.000,
+       range_std_m: 0.25, azimuth_std_deg: 0.6, range_rate_std_mps: 0.10}
+    - {id: 2, name: front_left_umrr96, x_m: 3.60, y_m: 0.80, yaw_deg: 45.0, fov_half_deg: 75.0,
+       min_range_m: 0.3, max_range_m: 70.0, rate_hz: 20.0, phase_s: 0.011,
+       range_std_m: 0.15, azimuth_std_deg: 1.0, range_rate_std_mps: 0.10}
+    - {id: 3, name: front_right_umrr96, x_m: 3.60, y_m: -0.80, yaw_deg: -45.0, fov_half_deg: 75.0,
+       min_range_m: 0.3, max_range_m: 70.0, rate_hz: 20.0, phase_s: 0.023,
+       range_std_m: 0.15, azimuth_std_deg: 1.0, range_rate_std_mps: 0.10}
+    - {id: 4, name: rear_left_umrr96, x_m: -0.90, y_m: 0.80, yaw_deg: 135.0, fov_half_deg: 75.0,
+       min_range_m: 0.3, max_range_m: 70.0, rate_hz: 20.0, phase_s: 0.035,
+       range_std_m: 0.15, azimuth_std_deg: 1.0, range_rate_std_mps: 0.10}
+    - {id: 5, name: rear_right_umrr96, x_m: -0.90, y_m: -0.80, yaw_deg: -135.0, fov_half_deg: 75.0,
+       min_range_m: 0.3, max_range_m: 70.0, rate_hz: 20.0, phase_s: 0.047,
+       range_std_m: 0.15, azimuth_std_deg: 1.0, range_rate_std_mps: 0.10}
+  # The four RadarScenes mountings (format notes, sensors.json), ±70° (RadarScenes azimuth
+  # statistics), 100 m, each at about 13.5 Hz, staggered by a quarter period.
+  radarscenes:
+    - {id: 1, name: radar_1, x_m: 3.663, y_m: -0.873, yaw_rad: -1.48418552, fov_half_deg: 70.0,
+       min_range_m: 0.5, max_range_m: 100.0, rate_hz: 13.5, phase_s: 0.000,
+       range_std_m: 0.15, azimuth_std_deg: 1.0, range_rate_std_mps: 0.10}
+    - {id: 2, name: radar_2, x_m: 3.86, y_m: -0.70, yaw_rad: -0.436185662, fov_half_deg: 70.0,
+       min_range_m: 0.5, max_range_m: 100.0, rate_hz: 13.5, phase_s: 0.0185,
+       range_std_m: 0.15, azimuth_std_deg: 1.0, range_rate_std_mps: 0.10}
+    - {id: 3, name: radar_3, x_m: 3.86, y_m: 0.70, yaw_rad: 0.436, fov_half_deg: 70.0,
+       min_range_m: 0.5, max_range_m: 100.0, rate_hz: 13.5, phase_s: 0.0370,
+       range_std_m: 0.15, azimuth_std_deg: 1.0, range_rate_std_mps: 0.10}
+    - {id: 4, name: radar_4, x_m: 3.663, y_m: 0.873, yaw_rad: 1.484, fov_half_deg: 70.0,
+       min_range_m: 0.5, max_range_m: 100.0, rate_hz: 13.5, phase_s: 0.0555,
+       range_std_m: 0.15, azimuth_std_deg: 1.0, range_rate_std_mps: 0.10}
+
+radar_model:
+  # A target of this RCS is detected up to the sensor's max_range_m; others up to
+  # max_range_m · 10^((rcs − reference)/40) (radar equation, R ∝ σ^(1/4)).
+  reference_rcs_dbsm: 10.0
+  # Azimuth noise grows as 1/cos(azimuth) towards the FOV edge, at most by this factor.
+  azimuth_std_max_factor: 2.5
+  # A point is shadowed when another object crosses its ray this much before it.
+  occlusion_margin_m: 0.2
+  # Scan timing: Gaussian jitter of each scan time, probability that a scan is missing.
+  timestamp_jitter_s: 0.0005
+  scan_miss_probability: 0.01
+  clutter:
+    mean_per_scan: 2.0          # Poisson mean of clutter points per scan
+    max_range_fraction: 0.6     # uniform in range up to this fraction of max_range_m
+    rcs_mean_dbsm: -18.0
+    rcs_std_dbsm: 4.0
+    ghost_fraction: 0.3         # share of clutter with a Doppler of its own (multipath ghosts)
+    ghost_speed_std_mps: 4.0    # per-axis world velocity of a ghost
+    ghost_label_id: 10          # "other": never counted by the evaluation; the rest is 11 static
+
+# Object profiles. Points per scan and object ~ Poisson(min(points_max, points_min +
+# points_per_rad · angular width) · visible fraction); each point is kept with p_detect, scaled at
+# grazing incidence by (incidence_floor + (1 − incidence_floor)·|cos incidence|).
+# velocity_spread_mps: per-point speed spread along the heading (wheels, limbs: micro-Doppler).
+profiles:
+  car:              {label_id: 0, length_m: 4.5, width_m: 1.8, points_min: 1.0, points_per_rad: 40.0,
+                     points_max: 12.0, p_detect: 0.85, rcs_mean_dbsm: 8.0, rcs_std_dbsm: 5.0,
+                     velocity_spread_mps: 0.15, incidence_floor: 0.6}
+  large_vehicle:    {label_id: 1, length_m: 6.5, width_m: 2.2, points_min: 1.5, points_per_rad: 45.0,
+                     points_max: 16.0, p_detect: 0.85, rcs_mean_dbsm: 12.0, rcs_std_dbsm: 5.0,
+                     velocity_spread_mps: 0.15, incidence_floor: 0.6}
+  truck:            {label_id: 2, length_m: 10.0, width_m: 2.5, points_min: 2.0, points_per_rad: 50.0,
+                     points_max: 20.0, p_detect: 0.85, rcs_mean_dbsm: 15.0, rcs_std_dbsm: 6.0,
+                     velocity_spread_mps: 0.15, incidence_floor: 0.6}
+  bus:              {label_id: 3, length_m: 12.0, width_m: 2.55, points_min: 2.0, points_per_rad: 50.0,
+                     points_max: 22.0, p_detect: 0.85, rcs_mean_dbsm: 15.0, rcs_std_dbsm: 6.0,
+                     velocity_spread_mps: 0.15, incidence_floor: 0.6}
+  bicycle:          {label_id: 5, length_m: 1.8, width_m: 0.6, points_min: 1.0, points_per_rad: 25.0,
+                     points_max: 4.0, p_detect: 0.75, rcs_mean_dbsm: 0.0, rcs_std_dbsm: 4.0,
+                     velocity_spread_mps: 0.3, incidence_floor: 1.0}
+  motorbike:        {label_id: 6, length_m: 2.2, width_m: 0.8, points_min: 1.0, points_per_rad: 25.0,
+                     points_max: 5.0, p_detect: 0.8, rcs_mean_dbsm: 3.0, rcs_std_dbsm: 4.0,
+                     velocity_spread_mps: 0.3, incidence_floor: 1.0}
+  pedestrian:       {label_id: 7, length_m: 0.5, width_m: 0.5, points_min: 1.0, points_per_rad: 15.0,
+                     points_max: 3.0, p_detect: 0.7, rcs_mean_dbsm: -6.0, rcs_std_dbsm: 4.0,
+                     velocity_spread_mps: 0.45, incidence_floor: 1.0}
+  pedestrian_group: {label_id: 8, length_m: 1.2, width_m: 2.0, points_min: 2.0, points_per_rad: 25.0,
+                     points_max: 6.0, p_detect: 0.75, rcs_mean_dbsm: -3.0, rcs_std_dbsm: 4.0,
+                     velocity_spread_mps: 0.45, incidence_floor: 1.0}
+  parked_car:       {label_id: 11, length_m: 4.5, width_m: 1.8, points_min: 1.0, points_per_rad: 40.0,
+                     points_max: 12.0, p_detect: 0.85, rcs_mean_dbsm: 8.0, rcs_std_dbsm: 5.0,
+                     velocity_spread_mps: 0.0, incidence_floor: 0.6}
+  pole:             {label_id: 11, length_m: 0.2, width_m: 0.2, points_min: 1.0, points_per_rad: 0.0,
+                     points_max: 2.0, p_detect: 0.8, rcs_mean_dbsm: 5.0, rcs_std_dbsm: 3.0,
+                     velocity_spread_mps: 0.0, incidence_floor: 1.0}
+  wall:             {label_id: 11, length_m: 20.0, width_m: 0.3, points_min: 0.0, points_per_rad: 30.0,
+                     points_max: 60.0, p_detect: 0.6, rcs_mean_dbsm: -4.0, rcs_std_dbsm: 6.0,
+                     velocity_spread_mps: 0.0, incidence_floor: 0.15}
