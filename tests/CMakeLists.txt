@@ -24,6 +24,10 @@ function(rdogm_add_gtest name)
   endif()
   if(T_LABELS)
     set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}")
+    # DDS tests stream multi-MB samples with deadlines: never beside another test on 2 cores.
+    if("dds" IN_LIST T_LABELS OR "integration" IN_LIST T_LABELS)
+      set_tests_properties(${name} PROPERTIES RUN_SERIAL TRUE)
+    endif()
   endif()
 endfunction()
 

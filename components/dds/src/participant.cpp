@@ -5,6 +5,7 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #ifndef RDOGM_CONFIG_DIR
 #define RDOGM_CONFIG_DIR "config"
@@ -51,8 +52,19 @@ Participant::Participant(const ParticipantOptions& options) : domain_id_(options
     if (!probe.good()) {
       throw DdsError("cannot read DDS profiles file " + profiles);
     }
-    if (factory->load_XML_profiles_file(profiles) != ReturnCode_t::RETCODE_OK) {
-      throw DdsError("invalid DDS profiles file " + profiles);
+    // Profiles are process-global and keyed by name, and every project file names its participant
+    // profile rdogm_participant: a second file would not replace the first. Start from a clean
+    // slate whenever the file changes (existing participants keep their copied QoS).
+    static std::mutex load_mutex;
+    static std::string loaded_file;
+    std::lock_guard<std::mutex> lock(load_mutex);
+    if (profiles != loaded_file) {
+      eprosima::fastrtps::xmlparser::XMLProfileManager::DeleteInstance();
+      loaded_file.clear();
+      if (factory->load_XML_profiles_file(profiles) != ReturnCode_t::RETCODE_OK) {
+        throw DdsError("invalid DDS profiles file " + profiles);
+      }
+      loaded_file = profiles;
     }
     if (factory->get_participant_qos_from_profile(kParticipantProfile, qos) !=
         ReturnCode_t::RETCODE_OK) {
