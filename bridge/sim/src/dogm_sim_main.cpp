@@ -79,6 +79,12 @@ int main(int argc, char** argv) {
   if (fs::exists(out, ec) && !fs::is_directory(out, ec)) {
     return fail("--out " + out.string() + " exists and is not a directory");
   }
+  // Only a previous dataset (or an empty directory) is replaced, never an unrelated directory.
+  if (fs::is_directory(out, ec) && !fs::is_empty(out, ec) &&
+      !fs::exists(out / "sensors.json", ec)) {
+    return fail("--out " + out.string() +
+                " exists, is not empty and holds no sensors.json; refusing to replace it");
+  }
   fs::create_directories(parent, ec);
   if (ec) return fail("cannot create " + parent.string() + ": " + ec.message());
   const fs::path tmp = parent / ("." + name + ".tmp-" + std::to_string(::getpid()));
@@ -121,5 +127,10 @@ int main(int argc, char** argv) {
       scenario_name.c_str(), set_used.c_str(), static_cast<unsigned long long>(seed),
       summary.duration_s, summary.scans, summary.detections, summary.moving_objects,
       summary.static_objects, summary.gt_rows, out.string().c_str(), run_s);
+  std::printf("dogm_sim: detections per label_id:");
+  for (const auto& [label, n] : summary.detections_per_label) std::printf(" %d:%zu", label, n);
+  std::printf("; scans per sensor:");
+  for (const auto& [id, n] : summary.scans_per_sensor) std::printf(" %d:%zu", id, n);
+  std::printf("\n");
   return 0;
 }
