@@ -1,0 +1,15 @@
+# Pure DOGM core (Section III of the paper): no middleware.
+add_library(rdogm_dogm_core
+  src/params.cpp
+  src/cell_grid.cpp
+  src/detections.cpp
+  src/ism.cpp
+  src/cell_state_model.cpp
+  src/state_correction.cpp
+  src/particle_set.cpp
+  src/prediction.cpp
+  src/dogm_filter.cpp)
+target_include_directories(rdogm_dogm_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(rdogm_dogm_core PUBLIC rdogm_common Eigen3::Eigen PRIVATE yaml-cpp)
+target_compile_options(rdogm_dogm_core PRIVATE ${RDOGM_WARNINGS})
+target_compile_features(rdogm_dogm_core PUBLIC cxx_std_17)

@@ -1,0 +1,111 @@
+// The radar-centric dynamic occupancy grid map (Section III), one update per radar scan.
+// Pure core: no middleware. SI units; grid and particles in the world frame.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "rdogm/common/types.hpp"
+#include "rdogm/dogm/cell_grid.hpp"
+#include "rdogm/dogm/cell_state_model.hpp"
+#include "rdogm/dogm/detections.hpp"
+#include "rdogm/dogm/grid_geometry.hpp"
+#include "rdogm/dogm/ism.hpp"
+#include "rdogm/dogm/measurement_grid.hpp"
+#include "rdogm/dogm/params.hpp"
+#include "rdogm/dogm/particle_set.hpp"
+#include "rdogm/dogm/prediction.hpp"
+#include "rdogm/dogm/rng.hpp"
+#include "rdogm/dogm/state_correction.hpp"
+
+namespace rdogm::dogm {
+
+enum class UpdateStatus {
+  kOk,                    ///< scan used
+  kEmptyScan,             ///< no usable detection: prediction and implicit free space only
+  kResetTimeJump,         ///< gap above time.max_gap_s: filter reset, then the scan was used
+  kSkippedTimeBackwards,  ///< timestamp before the last one: nothing changed
+  kSkippedInvalid,        ///< ego pose or sensor mounting not usable: nothing changed
+};
+const char* statusName(UpdateStatus s);
+
+struct UpdateResult {
+  UpdateStatus status = UpdateStatus::kOk;
+  std::string message;  ///< empty when kOk
+  std::size_t detections_used = 0;
+  std::size_t detections_rejected = 0;   ///< non-finite values
+  std::size_t detections_decimated = 0;  ///< dropped to respect time.max_detections
+  double dt_s = 0.0;                     ///< time since the previous used scan
+  std::size_t measured_cells = 0;        ///< |C_meas|
+  std::size_t corrected_cells = 0;       ///< eq. 14 applied
+  std::size_t false_static_cells = 0;    ///< converted by Radar-Dynablox
+  std::size_t particles_born = 0;
+  std::size_t births_refused = 0;  ///< particles not created because of max_particles
+  std::size_t num_particles = 0;   ///< after the update
+};
+
+class DogmFilter {
+ public:
+  explicit DogmFilter(const DogmParams& params, std::uint64_t seed = 1);
+
+  /// One scan of one sensor at its own timestamp: predict to it, update with it. Never throws on
+  /// bad data; the status says what happened.
+  UpdateResult update(const RadarScanData& scan);
+  /// Fills the shared flat snapshot (reuses the buffers of `out`).
+  void snapshot(GridSnapshot& out) const;
+  /// Back to the state after construction (same seed).
+  void reset();
+
+  // ---- read access (clustering / object extraction) ----
+  const DogmParams& params() const { return p_; }
+  /// Grid geometry: width, height, resolution, world origin of cell (0, 0), cell <-> world.
+  const GridGeometry& geometry() const { return geom_; }
+  /// Per-cell probabilities (SoA): cells().p_unknown[i], p_free, p_static, p_dynamic.
+  const CellGrid& cells() const { return cells_; }
+  /// Particles (SoA, world frame), sorted by cell: particles().cellBegin(c) .. cellEnd(c).
+  const ParticleSet& particles() const { return particles_; }
+  std::size_t numParticles() const { return particles_.size(); }
+  std::int64_t lastTimestampUs() const { return last_t_us_; }
+  bool initialized() const { return initialized_; }
+  /// The measurement grid of the last scan (for inspection and tests).
+  const MeasurementGrid& lastMeasurement() const { return meas_; }
+
+ private:
+  void initAt(const EgoState& ego);
+  void predict(double dt_s, const EgoState& ego);
+  void followEgo(const EgoState& ego, int& dcol, int& drow);
+  void prepareDetections(const RadarScanData& scan, const SensorPose& pose, UpdateResult& r);
+  void updateParticleWeights(const SensorPose& pose, double vr_std_mps);
+  void birthParticles(const SensorPose& pose, std::int64_t t_us, UpdateResult& r);
+
+  DogmParams p_;
+  std::uint64_t seed_;
+  Rng rng_;
+  GridGeometry geom_;
+  double anchor_x_m_ = 0.0, anchor_y_m_ = 0.0;  ///< lattice of the origin
+  long long offset_col_ = 0, offset_row_ = 0;   ///< origin = anchor + offset * resolution
+  bool initialized_ = false;
+  std::int64_t last_t_us_ = 0;
+  int last_sensor_id_ = 0;
+  EgoState last_ego_;
+
+  CellGrid cells_;
+  ParticleSet particles_;
+  DetectionSet dets_;
+  DetectionIndex det_index_;
+  MeasurementGrid meas_;
+  RadarFovIsm fov_ism_;
+  RayCastIsm ray_ism_;
+  CellStateModel state_model_;
+  StateCorrection correction_;
+  FalseStaticDetector dynablox_;
+  OccupancyPrediction prediction_;
+
+  // scratch (reused every cycle)
+  std::vector<std::int32_t> prev_particle_cells_;
+  std::vector<std::uint8_t> touched_;
+  std::vector<std::uint8_t> prev_argmax_dyn_;
+  std::vector<std::uint32_t> decim_idx_;
+};
+
+}  // namespace rdogm::dogm

@@ -1,0 +1,55 @@
+// Inverse sensor models (III-B-1, eqs. 1-3): which cells one radar scan says are unknown, free or
+// occupied. RadarFovIsm is the paper's Radar-FOV-ISM; RayCastIsm is the Bresenham baseline.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "rdogm/common/types.hpp"
+#include "rdogm/dogm/detections.hpp"
+#include "rdogm/dogm/grid_geometry.hpp"
+#include "rdogm/dogm/measurement_grid.hpp"
+#include "rdogm/dogm/params.hpp"
+
+namespace rdogm::dogm {
+
+/// Radar-FOV inverse sensor model: the combination of Werber et al. 2015 [21] (each detection
+/// occupies the cells of its angular and range uncertainty, the space in front of it along its
+/// beam is free, the radar shadow behind it is unknown) and Prophet et al. 2018 [22] (implicit
+/// free space: angular sectors without a detection are free up to the range interpolated between
+/// the neighbouring detections, capped; everything outside the sensor's field of view or range is
+/// not part of C_meas).
+/// Work is proportional to the part of the field of view that is evaluated, not the whole grid.
+class RadarFovIsm {
+ public:
+  explicit RadarFovIsm(const IsmParams& ism) : p_(ism) {}
+  /// Appends C_meas of one scan to `out` (cleared first).
+  void compute(const GridGeometry& geom, const SensorPose& pose, const SensorMount& mount,
+               const DetectionSet& dets, const DetectionIndex& index, MeasurementGrid& out);
+  /// Free range of each angular sector of the last compute() (from -fov_half to +fov_half).
+  const std::vector<float>& freeRange() const { return free_range_; }
+  double binWidth() const { return bin_w_; }
+
+ private:
+  IsmParams p_;
+  double bin_w_ = 0.0;
+  std::vector<float> free_range_;
+  std::vector<std::uint8_t> covered_;
+  std::vector<int> left_, right_;
+  std::vector<float> half_range_, half_az_;  // per detection footprint
+};
+
+/// Bresenham ray casting [26]: for every detection, the cells on the straight line from the sensor
+/// are free and the detection's cell is occupied. No angular uncertainty, no implicit free space.
+class RayCastIsm {
+ public:
+  void compute(const GridGeometry& geom, const SensorPose& pose, const SensorMount& mount,
+               const DetectionSet& dets, MeasurementGrid& out);
+
+ private:
+  void mark(std::int32_t cell, MeasClass k, std::int32_t det, float dist, MeasurementGrid& out);
+  std::vector<std::uint32_t> stamp_, slot_;
+  std::uint32_t scan_id_ = 0;
+};
+
+}  // namespace rdogm::dogm

@@ -1,0 +1,116 @@
+// Parameters of the DOGM core. One struct, one home for every value: config/dogm.yaml.
+// SI units everywhere (metres, seconds, m/s, radians).
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace YAML {
+class Node;
+}
+
+namespace rdogm::dogm {
+
+/// Refused configuration; what() names the key and the problem.
+struct ConfigError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Preset of the paper's two variants (Section IV-A): the radar-centric DOGM and the baseline.
+enum class Mode { kRadarCentric, kHsbofRs };
+
+/// Inverse sensor model used to determine the measurement cells (III-B-1).
+enum class IsmType { kRadarFov, kRayCast };
+
+const char* modeName(Mode m);
+const char* ismName(IsmType t);
+
+struct GridParams {
+  double size_m = 100.0;      ///< side length of the square ego-centred grid
+  double resolution_m = 0.2;  ///< cell side (paper IV-A)
+};
+
+struct IsmParams {
+  IsmType type = IsmType::kRadarFov;
+  double angular_bin_rad = 0.00872664626;  ///< width of one angular sector of the FOV ISM (0.5 deg)
+  double angular_sigma_factor = 2.0;       ///< occupied footprint: +- k * azimuth_std
+  double range_sigma_factor = 2.0;         ///< occupied footprint: +- k * range_std
+  double implicit_free_max_range_m = 30.0;  ///< cap for implicit free space without a detection
+  double distance_gate_m = 3.0;             ///< f_d(d) taken as 0 beyond it (C_free, C_unk cells)
+};
+
+struct StateParams {
+  double sigma_d_m = 1.0;           ///< eq. 6
+  double vr_threshold_mps = 0.5;    ///< |v_r| above it means moving (Fig. 4)
+  double vr_noise_floor_mps = 0.1;  ///< lower bound of the range-rate noise in P(v_r != 0)
+  bool rcs_weighting = true;        ///< eqs. 10-12
+};
+
+struct CorrectionParams {
+  bool enabled = true;  ///< eq. 14
+  double s_l = 0.5;     ///< eq. 14
+  double d_l = 0.5;     ///< eq. 14
+  double velocity_threshold_mps =
+      0.5;                          ///< P(v != 0) of a cell: threshold on the mean particle speed
+  double velocity_sigma_mps = 0.5;  ///< ... and its softness
+};
+
+struct DynabloxParams {
+  bool enabled = true;           ///< false static detection (Radar-Dynablox)
+  int t_static_cycles = 4;       ///< T_static
+  int t_free_cycles = 4;         ///< T_free
+  double free_confidence = 0.8;  ///< P(free) that counts as high-confidence free space
+};
+
+struct ParticleParams {
+  std::uint32_t max_particles = 200000;        ///< hard cap of the particle pool
+  int birth_per_cell = 16;                     ///< particles created per newly dynamic cell
+  int max_per_cell = 32;                       ///< resampling keeps at most this many per cell
+  double min_cell_dynamic = 0.05;              ///< cells with less P(dyn) lose their particles
+  double max_speed_mps = 30.0;                 ///< bound of sampled velocities [29]
+  bool range_rate_sampling = true;             ///< radial velocity from the nearest range rate
+  double range_rate_sigma_mps = 0.5;           ///< f_r of eq. 16 and radial birth spread
+  double epsilon = 0.01;                       ///< eq. 16
+  double weight_gate_m = 3.0;                  ///< eq. 16 applies when a detection is this close
+  double position_noise_m_per_sqrt_s = 0.1;    ///< prediction process noise
+  double velocity_noise_mps_per_sqrt_s = 1.0;  ///< prediction process noise
+};
+
+struct PredictionParams {
+  double reference_dt_s = 0.1;       ///< time step the entries of eq. 17 refer to
+  double free_to_unknown = 0.1;      ///< eq. 17, row 1 column 2
+  double static_to_unknown = 0.1;    ///< eq. 17, row 1 column 3
+  double dynamic_to_unknown = 0.05;  ///< eq. 17, row 1 column 4
+};
+
+struct TimeParams {
+  double max_gap_s = 1.0;                ///< a larger forward jump resets the filter
+  std::uint32_t max_detections = 20000;  ///< larger scans are decimated deterministically
+  double min_state_probability =
+      1e-4;  ///< no state of a cell drops below this (keeps it responsive)
+};
+
+struct DogmParams {
+  Mode mode = Mode::kRadarCentric;
+  GridParams grid;
+  IsmParams ism;
+  StateParams state;
+  CorrectionParams correction;
+  DynabloxParams dynablox;
+  ParticleParams particles;
+  PredictionParams prediction;
+  TimeParams time;
+
+  /// The paper's values, radar-centric mode.
+  static DogmParams defaults();
+  /// Sets the per-modification switches to the preset of `m` (mode itself too).
+  void applyMode(Mode m);
+  static DogmParams fromYamlFile(const std::string& path);
+  static DogmParams fromYaml(const YAML::Node& root);
+  void validate() const;
+
+  int gridCells() const;  ///< cells along one side
+};
+
+}  // namespace rdogm::dogm

@@ -1,0 +1,60 @@
+// Particles (eq. 15) as structure of arrays in world metres and m/s, bucketed by grid cell with a
+// counting sort and prefix sums; systematic resampling per cell (HSBOF [4]).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "rdogm/dogm/rng.hpp"
+
+namespace rdogm::dogm {
+
+class ParticleSet {
+ public:
+  // ---- structure of arrays, one entry per particle ----
+  std::vector<double> x_m, y_m;        ///< world position
+  std::vector<float> vx_mps, vy_mps;   ///< world velocity
+  std::vector<float> weight;           ///< share of its cell's dynamic probability
+  std::vector<std::int64_t> birth_us;  ///< scan time of creation (age = now - birth_us)
+  std::vector<std::int32_t> cell;      ///< grid cell index (-1: outside the grid)
+
+  std::size_t size() const { return x_m.size(); }
+  void clear();
+  void reserve(std::size_t n);
+  void push(double x, double y, float vx, float vy, float w, std::int64_t birth, std::int32_t c);
+
+  /// Particles of cell c are [cellBegin(c), cellEnd(c)) — valid after sortByCell() or
+  /// resamplePerCell(), until particles are added or moved.
+  std::uint32_t cellBegin(int c) const { return cell_start_[c]; }
+  std::uint32_t cellEnd(int c) const { return cell_start_[c + 1]; }
+  std::uint32_t cellCount(int c) const { return cell_start_[c + 1] - cell_start_[c]; }
+  int numCells() const { return static_cast<int>(cell_start_.size()) - 1; }
+  /// Prefix sums, numCells() + 1 entries.
+  const std::vector<std::uint32_t>& cellStart() const { return cell_start_; }
+
+  /// Empties the set and sizes the cell index.
+  void resetIndex(int num_cells);
+  /// Stable counting sort by `cell`; particles with cell < 0 are dropped.
+  void sortByCell();
+  /// Weighted mean velocity of a cell's particles; false when the cell holds none.
+  bool cellMeanVelocity(int c, double& vx_mps, double& vy_mps) const;
+  /// Sum of the weights of a cell's particles.
+  double cellWeight(int c) const;
+
+  /// Systematic resampling inside every cell (requires sorted): a cell keeps
+  /// min(count, max_per_cell) particles, each with weight target_mass[c] / kept; cells whose
+  /// target mass is below min_mass lose all. The cell's dynamic mass is kept exactly.
+  void resamplePerCell(const float* target_mass, int max_per_cell, double min_mass, Rng& rng);
+
+ private:
+  void rebuildIndex();
+  void swapBuffers();
+  std::vector<std::uint32_t> cell_start_;
+  // back buffers for sorting / resampling
+  std::vector<double> bx_, by_;
+  std::vector<float> bvx_, bvy_, bw_;
+  std::vector<std::int64_t> bbirth_;
+  std::vector<std::int32_t> bcell_;
+};
+
+}  // namespace rdogm::dogm

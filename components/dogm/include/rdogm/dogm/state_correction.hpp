@@ -1,0 +1,47 @@
+// State correction (III-B-3): the measurement grid correction of eq. 14 and Radar-Dynablox false
+// static detection.
+#pragma once
+
+#include <cstddef>
+
+#include "rdogm/dogm/cell_grid.hpp"
+#include "rdogm/dogm/measurement_grid.hpp"
+#include "rdogm/dogm/params.hpp"
+#include "rdogm/dogm/particle_set.hpp"
+
+namespace rdogm::dogm {
+
+/// Measurement grid correction, eq. 14: a cell that moves fast in the current DOGM cannot abruptly
+/// become static. P(v != 0) comes from the weighted mean velocity of the cell's particles; a cell
+/// without particles carries no velocity information and is left unchanged.
+class StateCorrection {
+ public:
+  explicit StateCorrection(const CorrectionParams& p) : p_(p) {}
+  /// P(v != 0) of a cell from its mean particle speed.
+  double pMoving(double speed_mps) const;
+  /// Eq. 14 on the static / dynamic entries of one measurement vector (eq. 13).
+  static void correct(double s_l, double d_l, double p_moving, double p_still, double& m_static,
+                      double& m_dyn);
+  /// Applies eq. 14 to every measured cell that holds particles. Returns the cells changed.
+  std::size_t apply(MeasurementGrid& meas, const ParticleSet& particles) const;
+
+ private:
+  CorrectionParams p_;
+};
+
+/// Radar-Dynablox: a cell that turns static after being high-confidence free space must have moved
+/// there, so it is dynamic. Counts observed cycles per cell (CellGrid history arrays).
+class FalseStaticDetector {
+ public:
+  explicit FalseStaticDetector(const DynabloxParams& p) : p_(p) {}
+  /// One observed cycle of cell c after the grid update. Returns true when the cell's static
+  /// probability was turned into dynamic probability.
+  bool observe(CellGrid& grid, int c) const;
+  /// observe() for every cell of the measurement grid; returns the number of converted cells.
+  std::size_t apply(const MeasurementGrid& meas, CellGrid& grid) const;
+
+ private:
+  DynabloxParams p_;
+};
+
+}  // namespace rdogm::dogm

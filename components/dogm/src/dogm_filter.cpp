@@ -1,0 +1,507 @@
+#include "rdogm/dogm/dogm_filter.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "rdogm/dogm/probability.hpp"
+
+namespace rdogm::dogm {
+
+const char* statusName(UpdateStatus s) {
+  switch (s) {
+    case UpdateStatus::kOk:
+      return "ok";
+    case UpdateStatus::kEmptyScan:
+      return "empty_scan";
+    case UpdateStatus::kResetTimeJump:
+      return "reset_time_jump";
+    case UpdateStatus::kSkippedTimeBackwards:
+      return "skipped_time_backwards";
+    case UpdateStatus::kSkippedInvalid:
+      return "skipped_invalid";
+  }
+  return "unknown";
+}
+
+namespace {
+
+double wrapPi(double a) {
+  a = std::fmod(a + kPi, 2.0 * kPi);
+  if (a < 0) a += 2.0 * kPi;
+  return a - kPi;
+}
+
+bool finite(double v) { return std::isfinite(v); }
+
+// Returns an empty string when the mounting can be used, else the problem.
+std::string checkMount(const SensorMount& m) {
+  if (!finite(m.x_m) || !finite(m.y_m) || !finite(m.yaw_rad)) return "sensor pose not finite";
+  if (!(m.fov_half_rad > 0.0 && m.fov_half_rad <= kPi)) return "sensor fov_half_rad not in (0, pi]";
+  if (!(m.min_range_m >= 0.0) || !(m.max_range_m > m.min_range_m) || !finite(m.max_range_m)) {
+    return "sensor range limits invalid (need 0 <= min_range_m < max_range_m)";
+  }
+  if (!(m.azimuth_std_rad >= 0.0 && finite(m.azimuth_std_rad)) ||
+      !(m.range_std_m >= 0.0 && finite(m.range_std_m)) ||
+      !(m.range_rate_std_mps >= 0.0 && finite(m.range_rate_std_mps))) {
+    return "sensor uncertainties must be finite and >= 0";
+  }
+  return {};
+}
+
+}  // namespace
+
+DogmFilter::DogmFilter(const DogmParams& params, std::uint64_t seed)
+    : p_(params),
+      seed_(seed),
+      rng_(seed),
+      fov_ism_(params.ism),
+      state_model_(params.state),
+      correction_(params.correction),
+      dynablox_(params.dynablox),
+      prediction_(params.prediction) {
+  p_.validate();
+  const int n = p_.gridCells();
+  geom_.width = n;
+  geom_.height = n;
+  geom_.resolution_m = p_.grid.resolution_m;
+  cells_.resize(n, n);
+  particles_.resetIndex(n * n);
+  touched_.assign(static_cast<std::size_t>(n) * n, 0);
+  reset();
+}
+
+void DogmFilter::reset() {
+  rng_.reseed(seed_);
+  initialized_ = false;
+  last_t_us_ = 0;
+  last_sensor_id_ = 0;
+  last_ego_ = EgoState{};
+  cells_.fillUnknown();
+  particles_.resetIndex(geom_.numCells());
+  meas_.clear();
+  dets_.clear();
+  offset_col_ = offset_row_ = 0;
+  anchor_x_m_ = anchor_y_m_ = 0.0;
+  geom_.origin_x_m = -0.5 * geom_.width * geom_.resolution_m;
+  geom_.origin_y_m = -0.5 * geom_.height * geom_.resolution_m;
+}
+
+void DogmFilter::initAt(const EgoState& ego) {
+  anchor_x_m_ = ego.x_m - 0.5 * geom_.width * geom_.resolution_m;
+  anchor_y_m_ = ego.y_m - 0.5 * geom_.height * geom_.resolution_m;
+  offset_col_ = offset_row_ = 0;
+  geom_.origin_x_m = anchor_x_m_;
+  geom_.origin_y_m = anchor_y_m_;
+  cells_.fillUnknown();
+  particles_.resetIndex(geom_.numCells());
+  initialized_ = true;
+}
+
+void DogmFilter::followEgo(const EgoState& ego, int& dcol, int& drow) {
+  const double res = geom_.resolution_m;
+  // Offsets from the absolute ego position: rounding never accumulates, the sub-cell remainder is
+  // kept exactly and the origin stays on the lattice anchor + k * resolution.
+  const long long oc = std::llround((ego.x_m - anchor_x_m_) / res - 0.5 * geom_.width);
+  const long long orow = std::llround((ego.y_m - anchor_y_m_) / res - 0.5 * geom_.height);
+  const long long dc = oc - offset_col_;
+  const long long dr = orow - offset_row_;
+  offset_col_ = oc;
+  offset_row_ = orow;
+  geom_.origin_x_m = anchor_x_m_ + static_cast<double>(oc) * res;
+  geom_.origin_y_m = anchor_y_m_ + static_cast<double>(orow) * res;
+  const long long lim = std::max(geom_.width, geom_.height);
+  dcol = static_cast<int>(std::clamp(dc, -lim, lim));
+  drow = static_cast<int>(std::clamp(dr, -lim, lim));
+  cells_.shift(dcol, drow);
+}
+
+void DogmFilter::predict(double dt_s, const EgoState& ego) {
+  const int nc = geom_.numCells();
+  const auto& pp = p_.particles;
+  // Eq. 17 in cells without particles: no velocity information, P(v != 0) = P(v = 0) = 0.
+  const Matrix4 m0 = prediction_.transition(dt_s, 0.0, 0.0);
+  const float uf = static_cast<float>(m0[kU][kF]), us = static_cast<float>(m0[kU][kS]),
+              ud = static_cast<float>(m0[kU][kD]);
+  const std::vector<std::uint32_t>& cs = particles_.cellStart();
+  float* pu = cells_.p_unknown.data();
+  float* pf = cells_.p_free.data();
+  float* ps = cells_.p_static.data();
+  float* pd = cells_.p_dynamic.data();
+  if (dt_s > 0.0) {
+    for (int c = 0; c < nc; ++c) {
+      if (cs[c] != cs[c + 1]) continue;
+      const float f = pf[c], s = ps[c], d = pd[c];
+      pu[c] += uf * f + us * s + ud * d;
+      pf[c] = f - uf * f;
+      ps[c] = s - us * s;
+      pd[c] = d - ud * d;
+    }
+  }
+  // Cells with particles: P(v != 0) from their mean velocity; the dynamic mass moves with them.
+  prev_particle_cells_.clear();
+  const std::size_t n = particles_.size();
+  std::size_t i = 0;
+  while (i < n) {
+    const std::int32_t c = particles_.cell[i];
+    const std::size_t e = particles_.cellEnd(c);
+    double vx = 0.0, vy = 0.0;
+    particles_.cellMeanVelocity(c, vx, vy);
+    const double pm = correction_.pMoving(std::hypot(vx, vy));
+    const Matrix4 m = prediction_.transition(dt_s, pm, 1.0 - pm);
+    const State4 x = {pu[c], pf[c], ps[c], pd[c]};
+    const State4 y = OccupancyPrediction::apply(m, x);
+    double wsum = 0.0;
+    for (std::size_t k = i; k < e; ++k) wsum += particles_.weight[k];
+    if (wsum > 0.0) {
+      const float scale = static_cast<float>(y[kD] / wsum);
+      for (std::size_t k = i; k < e; ++k) particles_.weight[k] *= scale;
+    } else {
+      const float w = static_cast<float>(y[kD] / static_cast<double>(e - i));
+      for (std::size_t k = i; k < e; ++k) particles_.weight[k] = w;
+    }
+    pu[c] = static_cast<float>(y[kU]);
+    pf[c] = static_cast<float>(y[kF]);
+    ps[c] = static_cast<float>(y[kS]);
+    pd[c] = 0.0f;  // carried by the particles now
+    prev_particle_cells_.push_back(c);
+    i = e;
+  }
+  // Constant-velocity motion (world frame).
+  for (std::size_t k = 0; k < n; ++k) {
+    moveParticle(dt_s, pp.position_noise_m_per_sqrt_s, pp.velocity_noise_mps_per_sqrt_s,
+                 pp.max_speed_mps, rng_, particles_.x_m[k], particles_.y_m[k], particles_.vx_mps[k],
+                 particles_.vy_mps[k]);
+  }
+  // The grid follows the ego vehicle; particles leaving it are dropped.
+  int dcol = 0, drow = 0;
+  followEgo(ego, dcol, drow);
+  for (std::size_t k = 0; k < n; ++k) {
+    particles_.cell[k] = geom_.cellIndex(particles_.x_m[k], particles_.y_m[k]);
+  }
+  particles_.sortByCell();
+  // Predicted dynamic occupancy: the weights arriving in a cell; the rest of the cell is scaled
+  // to fill 1, or a vacated part becomes unknown.
+  const double cap = 1.0 - 3.0 * p_.time.min_state_probability;
+  const std::size_t n2 = particles_.size();
+  i = 0;
+  while (i < n2) {
+    const std::int32_t c = particles_.cell[i];
+    const std::size_t e = particles_.cellEnd(c);
+    double din = 0.0;
+    for (std::size_t k = i; k < e; ++k) din += particles_.weight[k];
+    double dyn = din + pd[c];  // orphan dynamic mass of the cell joins its particles
+    if (dyn > cap) dyn = cap;
+    if (din > 0.0) {
+      const float scale = static_cast<float>(dyn / din);
+      for (std::size_t k = i; k < e; ++k) particles_.weight[k] *= scale;
+    } else {
+      const float w = static_cast<float>(dyn / static_cast<double>(e - i));
+      for (std::size_t k = i; k < e; ++k) particles_.weight[k] = w;
+    }
+    const double others = static_cast<double>(pu[c]) + pf[c] + ps[c];
+    if (others + dyn > 1.0 && others > 0.0) {
+      const double s = (1.0 - dyn) / others;
+      pu[c] = static_cast<float>(pu[c] * s);
+      pf[c] = static_cast<float>(pf[c] * s);
+      ps[c] = static_cast<float>(ps[c] * s);
+    } else {
+      pu[c] = static_cast<float>(pu[c] + std::max(0.0, 1.0 - others - dyn));
+    }
+    pd[c] = static_cast<float>(dyn);
+    touched_[c] = 1;
+    i = e;
+  }
+  // Cells the particles left: their dynamic part is no longer known.
+  const int w = geom_.width, h = geom_.height;
+  for (const std::int32_t old_c : prev_particle_cells_) {
+    const int col = old_c % w - dcol;
+    const int row = old_c / w - drow;
+    if (col < 0 || row < 0 || col >= w || row >= h) continue;
+    const int c = row * w + col;
+    if (touched_[c]) continue;
+    const double sum = static_cast<double>(pu[c]) + pf[c] + ps[c] + pd[c];
+    pu[c] = static_cast<float>(pu[c] + std::max(0.0, 1.0 - sum));
+  }
+  i = 0;
+  while (i < n2) {
+    const std::int32_t c = particles_.cell[i];
+    touched_[c] = 0;
+    i = particles_.cellEnd(c);
+  }
+}
+
+void DogmFilter::prepareDetections(const RadarScanData& scan, const SensorPose& pose,
+                                   UpdateResult& r) {
+  dets_.clear();
+  decim_idx_.clear();
+  const auto& in = scan.detections;
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    const Detection& d = in[i];
+    if (!finite(d.x_m) || !finite(d.y_m) || !finite(d.range_rate_compensated_mps) ||
+        !finite(d.rcs_dbsm)) {
+      ++r.detections_rejected;
+      continue;
+    }
+    decim_idx_.push_back(static_cast<std::uint32_t>(i));
+  }
+  const std::size_t nv = decim_idx_.size();
+  const std::size_t cap = p_.time.max_detections;
+  const std::size_t keep = std::min(nv, cap);
+  r.detections_decimated = nv - keep;
+  dets_.reserve(keep);
+  for (std::size_t k = 0; k < keep; ++k) {
+    // Deterministic, evenly spread selection when the scan is too large.
+    const std::size_t src = (keep == nv) ? k : (k * nv) / keep;
+    const Detection& d = in[decim_idx_[src]];
+    double xw = 0.0, yw = 0.0;
+    vehicleToWorld(scan.ego, d.x_m, d.y_m, xw, yw);
+    const double rx = xw - pose.x_m, ry = yw - pose.y_m;
+    const double range = std::hypot(rx, ry);
+    const double az = wrapPi(std::atan2(ry, rx) - pose.yaw_rad);
+    dets_.push(xw, yw, static_cast<float>(range), static_cast<float>(az),
+               static_cast<float>(d.range_rate_compensated_mps), static_cast<float>(d.rcs_dbsm));
+  }
+  if (p_.state.rcs_weighting) {
+    CellStateModel::normaliseRcs(dets_.rcs_dbsm.data(), dets_.size(), dets_.rcs_norm.data());
+  }
+  r.detections_used = dets_.size();
+}
+
+void DogmFilter::updateParticleWeights(const SensorPose& pose, double /*vr_std_mps*/) {
+  if (dets_.size() == 0) return;
+  const auto& pp = p_.particles;
+  const double sigma_d = p_.state.sigma_d_m;
+  const double gate = pp.weight_gate_m;
+  const double search = gate + std::sqrt(2.0) * geom_.resolution_m;
+  const std::size_t n = particles_.size();
+  std::size_t i = 0;
+  while (i < n) {
+    const std::int32_t c = particles_.cell[i];
+    const std::size_t e = particles_.cellEnd(c);
+    double cx = 0.0, cy = 0.0, dist = 0.0;
+    geom_.cellCenter(c, cx, cy);
+    // Decided per cell, so all particles of a cell see the same kind of update.
+    if (det_index_.nearest(cx, cy, gate, dist) >= 0) {
+      for (std::size_t k = i; k < e; ++k) {
+        double d_p = 0.0;
+        const int j = det_index_.nearest(particles_.x_m[k], particles_.y_m[k], search, d_p);
+        if (j < 0) continue;
+        const double lx = particles_.x_m[k] - pose.x_m, ly = particles_.y_m[k] - pose.y_m;
+        const double ln = std::hypot(lx, ly);
+        if (!(ln > 0.0)) continue;
+        const double r_p = (particles_.vx_mps[k] * lx + particles_.vy_mps[k] * ly) / ln;
+        const double f_r = rangeRatePdf(r_p - dets_.vr_mps[j], pp.range_rate_sigma_mps);
+        const double f_d = distancePdf(d_p, sigma_d);
+        particles_.weight[k] =
+            static_cast<float>(particleWeightEq16(f_d, f_r, pp.epsilon, particles_.weight[k]));
+      }
+    }
+    i = e;
+  }
+}
+
+void DogmFilter::birthParticles(const SensorPose& pose, std::int64_t t_us, UpdateResult& r) {
+  const auto& pp = p_.particles;
+  const double res = geom_.resolution_m;
+  const std::size_t nb = static_cast<std::size_t>(pp.birth_per_cell);
+  for (std::size_t k = 0; k < meas_.size(); ++k) {
+    if (meas_.cls[k] != MeasClass::kOccupied) continue;
+    const int c = meas_.cell[k];
+    if (cells_.argmax(c) != kD) continue;
+    const std::uint32_t existing = particles_.cellCount(c);
+    if (prev_argmax_dyn_[k] && existing > 0) continue;  // not newly dynamic
+    if (particles_.size() + nb > pp.max_particles) {
+      r.births_refused += nb;
+      continue;
+    }
+    const int det = meas_.det[k];
+    float w0 = static_cast<float>(cells_.p_dynamic[c] / static_cast<double>(nb));
+    if (existing > 0) {
+      double s = 0.0;
+      for (std::uint32_t q = particles_.cellBegin(c); q < particles_.cellEnd(c); ++q) {
+        s += particles_.weight[q];
+      }
+      if (s > 0.0) w0 = static_cast<float>(s / existing);
+    }
+    const double x0 = geom_.origin_x_m + geom_.colOfIndex(c) * res;
+    const double y0 = geom_.origin_y_m + geom_.rowOfIndex(c) * res;
+    const double vmax = pp.max_speed_mps;
+    for (std::size_t b = 0; b < nb; ++b) {
+      const double x = x0 + rng_.uniform() * res;
+      const double y = y0 + rng_.uniform() * res;
+      double vx = 0.0, vy = 0.0;
+      if (pp.range_rate_sampling && det >= 0) {
+        // Radial component from the nearest detection's range rate, tangential free, |v| <= vmax.
+        double lx = x - pose.x_m, ly = y - pose.y_m;
+        const double ln = std::hypot(lx, ly);
+        if (ln > 0.0) {
+          lx /= ln;
+          ly /= ln;
+        } else {
+          lx = 1.0;
+          ly = 0.0;
+        }
+        double vr = dets_.vr_mps[det] + pp.range_rate_sigma_mps * rng_.normal();
+        vr = std::clamp(vr, -vmax, vmax);
+        const double vt_max = std::sqrt(std::max(0.0, vmax * vmax - vr * vr));
+        const double vt = rng_.uniform(-vt_max, vt_max);
+        vx = vr * lx - vt * ly;
+        vy = vr * ly + vt * lx;
+      } else {
+        do {  // uniform in the disc of radius vmax
+          vx = rng_.uniform(-vmax, vmax);
+          vy = rng_.uniform(-vmax, vmax);
+        } while (vx * vx + vy * vy > vmax * vmax);
+      }
+      particles_.push(x, y, static_cast<float>(vx), static_cast<float>(vy), w0, t_us, c);
+    }
+    r.particles_born += nb;
+  }
+}
+
+UpdateResult DogmFilter::update(const RadarScanData& scan) {
+  UpdateResult r;
+  const EgoState& ego = scan.ego;
+  if (!finite(ego.x_m) || !finite(ego.y_m) || !finite(ego.yaw_rad)) {
+    r.status = UpdateStatus::kSkippedInvalid;
+    r.message = "ego pose not finite; scan skipped";
+    r.num_particles = particles_.size();
+    return r;
+  }
+  const std::string bad_mount = checkMount(scan.sensor);
+  if (!bad_mount.empty()) {
+    r.status = UpdateStatus::kSkippedInvalid;
+    r.message = bad_mount + "; scan skipped";
+    r.num_particles = particles_.size();
+    return r;
+  }
+  const std::int64_t t = scan.timestamp_us;
+  bool was_reset = false;
+  double dt_s = 0.0;
+  if (!initialized_) {
+    initAt(ego);
+  } else {
+    if (t < last_t_us_) {
+      std::ostringstream s;
+      s << "timestamp " << t << " us is before the last used " << last_t_us_ << " us; scan skipped";
+      r.status = UpdateStatus::kSkippedTimeBackwards;
+      r.message = s.str();
+      r.num_particles = particles_.size();
+      return r;
+    }
+    dt_s = static_cast<double>(t - last_t_us_) * 1e-6;
+    if (dt_s > p_.time.max_gap_s) {
+      std::ostringstream s;
+      s << "time jump of " << dt_s << " s (> time.max_gap_s = " << p_.time.max_gap_s
+        << " s): filter reset at " << t << " us";
+      r.message = s.str();
+      reset();
+      initAt(ego);
+      was_reset = true;
+      dt_s = 0.0;
+    }
+  }
+  r.dt_s = dt_s;
+
+  // 5) prediction to the scan time (eq. 17, particle motion), grid following the ego.
+  predict(dt_s, ego);
+
+  // Measurements in the world frame (eqs. 1, 4, 10-11).
+  const SensorPose pose = sensorWorldPose(ego, scan.sensor);
+  prepareDetections(scan, pose, r);
+  const double extent = geom_.width * geom_.resolution_m;
+  det_index_.build(dets_, geom_.origin_x_m, geom_.origin_y_m, extent,
+                   std::max(1.0, p_.ism.distance_gate_m));
+
+  // 1) measurement cells (eqs. 2-3)
+  if (p_.ism.type == IsmType::kRadarFov) {
+    fov_ism_.compute(geom_, pose, scan.sensor, dets_, det_index_, meas_);
+  } else {
+    ray_ism_.compute(geom_, pose, scan.sensor, dets_, meas_);
+  }
+  r.measured_cells = meas_.size();
+  // 2) cell states (eqs. 5-12)
+  state_model_.compute(meas_, dets_, cells_, scan.sensor.range_rate_std_mps);
+  prev_argmax_dyn_.resize(meas_.size());
+  for (std::size_t k = 0; k < meas_.size(); ++k) {
+    prev_argmax_dyn_[k] = cells_.argmax(meas_.cell[k]) == kD ? 1 : 0;
+  }
+  // 3) measurement grid correction (eq. 14), Bayesian update, false static detection
+  if (p_.correction.enabled) r.corrected_cells = correction_.apply(meas_, particles_);
+  updateGrid(meas_, cells_, p_.time.min_state_probability);
+  if (p_.dynablox.enabled) r.false_static_cells = dynablox_.apply(meas_, cells_);
+  // 4) particle weights (eq. 16), births in newly dynamic cells, normalisation and resampling
+  updateParticleWeights(pose, scan.sensor.range_rate_std_mps);
+  birthParticles(pose, t, r);
+  particles_.sortByCell();
+  particles_.resamplePerCell(cells_.p_dynamic.data(), p_.particles.max_per_cell,
+                             p_.particles.min_cell_dynamic, rng_);
+
+  last_t_us_ = t;
+  last_sensor_id_ = scan.sensor.id;
+  last_ego_ = ego;
+  r.num_particles = particles_.size();
+  if (was_reset) {
+    r.status = UpdateStatus::kResetTimeJump;
+  } else if (dets_.size() == 0) {
+    r.status = UpdateStatus::kEmptyScan;
+    if (r.detections_rejected > 0) r.message = "no finite detection in the scan";
+  } else {
+    r.status = UpdateStatus::kOk;
+  }
+  return r;
+}
+
+void DogmFilter::snapshot(GridSnapshot& out) const {
+  out.timestamp_us = last_t_us_;
+  out.sensor_id = last_sensor_id_;
+  out.width = geom_.width;
+  out.height = geom_.height;
+  out.resolution_m = geom_.resolution_m;
+  out.origin_x_m = geom_.origin_x_m;
+  out.origin_y_m = geom_.origin_y_m;
+  out.ego = last_ego_;
+  out.p_unknown.assign(cells_.p_unknown.begin(), cells_.p_unknown.end());
+  out.p_free.assign(cells_.p_free.begin(), cells_.p_free.end());
+  out.p_static.assign(cells_.p_static.begin(), cells_.p_static.end());
+  out.p_dynamic.assign(cells_.p_dynamic.begin(), cells_.p_dynamic.end());
+  out.vel_cells.clear();
+  out.mean_vx.clear();
+  out.mean_vy.clear();
+  out.var_vx.clear();
+  out.var_vy.clear();
+  out.cov_vxy.clear();
+  const std::size_t n = particles_.size();
+  std::size_t i = 0;
+  while (i < n) {
+    const std::int32_t c = particles_.cell[i];
+    const std::size_t e = particles_.cellEnd(c);
+    double sw = 0.0, sx = 0.0, sy = 0.0;
+    for (std::size_t k = i; k < e; ++k) {
+      sw += particles_.weight[k];
+      sx += particles_.weight[k] * particles_.vx_mps[k];
+      sy += particles_.weight[k] * particles_.vy_mps[k];
+    }
+    if (sw > 0.0) {
+      const double mx = sx / sw, my = sy / sw;
+      double vxx = 0.0, vyy = 0.0, vxy = 0.0;
+      for (std::size_t k = i; k < e; ++k) {
+        const double dx = particles_.vx_mps[k] - mx, dy = particles_.vy_mps[k] - my;
+        vxx += particles_.weight[k] * dx * dx;
+        vyy += particles_.weight[k] * dy * dy;
+        vxy += particles_.weight[k] * dx * dy;
+      }
+      out.vel_cells.push_back(static_cast<std::uint32_t>(c));
+      out.mean_vx.push_back(static_cast<float>(mx));
+      out.mean_vy.push_back(static_cast<float>(my));
+      out.var_vx.push_back(static_cast<float>(vxx / sw));
+      out.var_vy.push_back(static_cast<float>(vyy / sw));
+      out.cov_vxy.push_back(static_cast<float>(vxy / sw));
+    }
+    i = e;
+  }
+  out.num_particles = static_cast<std::uint32_t>(n);
+}
+
+}  // namespace rdogm::dogm

@@ -1,0 +1,245 @@
+#include "rdogm/dogm/ism.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "rdogm/dogm/probability.hpp"
+
+namespace rdogm::dogm {
+
+namespace {
+double wrapPi(double a) {
+  while (a > kPi) a -= 2.0 * kPi;
+  while (a < -kPi) a += 2.0 * kPi;
+  return a;
+}
+}  // namespace
+
+void RadarFovIsm::compute(const GridGeometry& geom, const SensorPose& pose,
+                          const SensorMount& mount, const DetectionSet& dets,
+                          const DetectionIndex& index, MeasurementGrid& out) {
+  out.clear();
+  const double fov = mount.fov_half_rad;
+  const double rmin = std::max(0.0, mount.min_range_m);
+  const double rmax = mount.max_range_m;
+  const double res = geom.resolution_m;
+  const double half_diag = 0.5 * std::sqrt(2.0) * res;
+  const int nb = std::max(1, static_cast<int>(std::ceil(2.0 * fov / p_.angular_bin_rad)));
+  bin_w_ = 2.0 * fov / nb;
+  const float inf = std::numeric_limits<float>::infinity();
+  free_range_.assign(nb, inf);
+  covered_.assign(nb, 0);
+  left_.resize(nb);
+  right_.resize(nb);
+
+  // Werber [21]: footprint of each detection from its angular and range uncertainty (at least the
+  // cell containing it); the sectors it covers are free up to its near edge.
+  const std::size_t n = dets.size();
+  half_range_.resize(n);
+  half_az_.resize(n);
+  double max_extent_m = half_diag;
+  double max_det_range_m = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = dets.range_m[i];
+    const double hr = p_.range_sigma_factor * mount.range_std_m + half_diag;
+    const double ha = p_.angular_sigma_factor * mount.azimuth_std_rad +
+                      std::asin(std::min(1.0, half_diag / std::max(r, half_diag)));
+    half_range_[i] = static_cast<float>(hr);
+    half_az_[i] = static_cast<float>(ha);
+    max_extent_m = std::max(max_extent_m, std::hypot(hr, r * std::sin(std::min(ha, kPi / 2))));
+    max_det_range_m = std::max(max_det_range_m, r);
+    const double az = dets.azimuth_rad[i];
+    if (az + ha < -fov || az - ha > fov) continue;
+    const int b0 = std::clamp(static_cast<int>(std::floor((az - ha + fov) / bin_w_)), 0, nb - 1);
+    const int b1 = std::clamp(static_cast<int>(std::floor((az + ha + fov) / bin_w_)), 0, nb - 1);
+    const float near_edge = static_cast<float>(std::max(0.0, r - hr));
+    for (int b = b0; b <= b1; ++b) {
+      covered_[b] = 1;
+      free_range_[b] = std::min(free_range_[b], near_edge);
+    }
+  }
+  // Prophet [22]: implicit free space in sectors without a detection, interpolated between the
+  // neighbouring covered sectors and capped.
+  const float cap_implicit = static_cast<float>(std::min(rmax, p_.implicit_free_max_range_m));
+  int last = -1;
+  for (int b = 0; b < nb; ++b) {
+    if (covered_[b]) last = b;
+    left_[b] = last;
+  }
+  last = -1;
+  for (int b = nb - 1; b >= 0; --b) {
+    if (covered_[b]) last = b;
+    right_[b] = last;
+  }
+  double max_free_m = 0.0;
+  for (int b = 0; b < nb; ++b) {
+    if (covered_[b]) {
+      free_range_[b] = std::min(free_range_[b], static_cast<float>(rmax));
+    } else {
+      float v;
+      const int l = left_[b], r = right_[b];
+      if (l >= 0 && r >= 0) {
+        const float t = static_cast<float>(b - l) / static_cast<float>(r - l);
+        v = free_range_[l] + t * (free_range_[r] - free_range_[l]);
+      } else if (l >= 0) {
+        v = free_range_[l];
+      } else if (r >= 0) {
+        v = free_range_[r];
+      } else {
+        v = cap_implicit;
+      }
+      free_range_[b] = std::min(v, cap_implicit);
+    }
+    max_free_m = std::max(max_free_m, static_cast<double>(free_range_[b]));
+  }
+  // Cells worth visiting: free space, footprints, and the gated shadow behind detections.
+  const double gate = p_.distance_gate_m;
+  double r_loop = max_free_m + half_diag;
+  if (n > 0) r_loop = std::max(r_loop, max_det_range_m + max_extent_m + gate);
+  r_loop = std::min(r_loop, rmax + half_diag);
+  if (r_loop <= rmin) return;
+
+  // Bounding box of the sector (sensor point, the two edge rays, and axis extremes inside the FOV).
+  double bx0 = pose.x_m, bx1 = pose.x_m, by0 = pose.y_m, by1 = pose.y_m;
+  auto extend = [&](double ang) {
+    const double x = pose.x_m + r_loop * std::cos(ang);
+    const double y = pose.y_m + r_loop * std::sin(ang);
+    bx0 = std::min(bx0, x);
+    bx1 = std::max(bx1, x);
+    by0 = std::min(by0, y);
+    by1 = std::max(by1, y);
+  };
+  extend(pose.yaw_rad - fov);
+  extend(pose.yaw_rad + fov);
+  for (int k = 0; k < 4; ++k) {
+    const double ang = k * kPi / 2;
+    if (std::fabs(wrapPi(ang - pose.yaw_rad)) <= fov) extend(ang);
+  }
+  const int c0 = std::max(0, geom.colOf(bx0 - res));
+  const int c1 = std::min(geom.width - 1, geom.colOf(bx1 + res));
+  const int r0 = std::max(0, geom.rowOf(by0 - res));
+  const int r1 = std::min(geom.height - 1, geom.rowOf(by1 + res));
+  if (c0 > c1 || r0 > r1) return;
+
+  const double cy = std::cos(pose.yaw_rad), sy = std::sin(pose.yaw_rad);
+  const double r_loop2 = r_loop * r_loop, rmin2 = rmin * rmin;
+  const double occ_search = max_extent_m;
+  for (int row = r0; row <= r1; ++row) {
+    const double yc = geom.cellCenterY(row);
+    const double dy = yc - pose.y_m;
+    for (int col = c0; col <= c1; ++col) {
+      const double xc = geom.cellCenterX(col);
+      const double dx = xc - pose.x_m;
+      const double r2 = dx * dx + dy * dy;
+      if (r2 > r_loop2 || r2 < rmin2) continue;
+      const double lx = cy * dx + sy * dy;
+      const double ly = -sy * dx + cy * dy;
+      const double az = std::atan2(ly, lx);
+      if (std::fabs(az) > fov) continue;
+      const double r = std::sqrt(r2);
+      const int b = std::min(nb - 1, static_cast<int>((az + fov) / bin_w_));
+      const std::int32_t cell = row * geom.width + col;
+      if (r < free_range_[b]) {
+        double d = 0.0;
+        const int i = index.nearest(xc, yc, gate, d);
+        out.push(cell, MeasClass::kFree, i, static_cast<float>(d));
+        continue;
+      }
+      // Occupied: inside the uncertainty footprint of a detection (the nearest such one).
+      int best = -1;
+      double best_d = std::numeric_limits<double>::infinity();
+      index.forEachWithin(xc, yc, occ_search, [&](int i, double d) {
+        if (d >= best_d) return;
+        if (std::fabs(r - dets.range_m[i]) > half_range_[i]) return;
+        if (std::fabs(wrapPi(az - dets.azimuth_rad[i])) > half_az_[i]) return;
+        best = i;
+        best_d = d;
+      });
+      if (best >= 0) {
+        out.push(cell, MeasClass::kOccupied, best, static_cast<float>(best_d));
+        continue;
+      }
+      // Unknown (radar shadow / beyond the free range): only near a detection does it carry any
+      // evidence (P_unk = 1 - f_d < 1); farther away it would be a no-op and is skipped.
+      double d = 0.0;
+      const int i = index.nearest(xc, yc, gate, d);
+      if (i >= 0) out.push(cell, MeasClass::kUnknown, i, static_cast<float>(d));
+    }
+  }
+}
+
+void RayCastIsm::mark(std::int32_t cell, MeasClass k, std::int32_t det, float dist,
+                      MeasurementGrid& out) {
+  if (stamp_[cell] != scan_id_) {
+    stamp_[cell] = scan_id_;
+    slot_[cell] = static_cast<std::uint32_t>(out.size());
+    out.push(cell, k, det, dist);
+    return;
+  }
+  const std::uint32_t s = slot_[cell];
+  if (k == MeasClass::kOccupied) {
+    if (out.cls[s] != MeasClass::kOccupied || dist < out.dist_m[s]) {
+      out.cls[s] = k;
+      out.det[s] = det;
+      out.dist_m[s] = dist;
+    }
+  } else if (out.cls[s] == MeasClass::kFree && dist < out.dist_m[s]) {
+    out.det[s] = det;
+    out.dist_m[s] = dist;
+  }
+}
+
+void RayCastIsm::compute(const GridGeometry& geom, const SensorPose& pose, const SensorMount& mount,
+                         const DetectionSet& dets, MeasurementGrid& out) {
+  out.clear();
+  const std::size_t ncells = static_cast<std::size_t>(geom.numCells());
+  if (stamp_.size() != ncells) {
+    stamp_.assign(ncells, 0);
+    slot_.assign(ncells, 0);
+    scan_id_ = 0;
+  }
+  if (++scan_id_ == 0) {  // wrapped: clear the stamps once
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    scan_id_ = 1;
+  }
+  const int sc = geom.colOf(pose.x_m);
+  const int sr = geom.rowOf(pose.y_m);
+  for (std::size_t i = 0; i < dets.size(); ++i) {
+    if (dets.range_m[i] > mount.max_range_m) continue;
+    const int ec = geom.colOf(dets.x_m[i]);
+    const int er = geom.rowOf(dets.y_m[i]);
+    // Bresenham from the sensor cell to the detection cell [26].
+    int c = sc, r = sr;
+    const int dc = std::abs(ec - sc), dr = -std::abs(er - sr);
+    const int stc = sc < ec ? 1 : -1, str = sr < er ? 1 : -1;
+    int err = dc + dr;
+    while (!(c == ec && r == er)) {
+      if (geom.inside(c, r)) {
+        const std::int32_t cell = r * geom.width + c;
+        const double dx = geom.cellCenterX(c) - dets.x_m[i];
+        const double dy = geom.cellCenterY(r) - dets.y_m[i];
+        mark(cell, MeasClass::kFree, static_cast<std::int32_t>(i),
+             static_cast<float>(std::sqrt(dx * dx + dy * dy)), out);
+      }
+      const int e2 = 2 * err;
+      if (e2 >= dr) {
+        err += dr;
+        c += stc;
+      }
+      if (e2 <= dc) {
+        err += dc;
+        r += str;
+      }
+    }
+    if (geom.inside(ec, er)) {
+      const std::int32_t cell = er * geom.width + ec;
+      const double dx = geom.cellCenterX(ec) - dets.x_m[i];
+      const double dy = geom.cellCenterY(er) - dets.y_m[i];
+      mark(cell, MeasClass::kOccupied, static_cast<std::int32_t>(i),
+           static_cast<float>(std::sqrt(dx * dx + dy * dy)), out);
+    }
+  }
+}
+
+}  // namespace rdogm::dogm

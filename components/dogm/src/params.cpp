@@ -1,0 +1,280 @@
+#include "rdogm/dogm/params.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <set>
+#include <sstream>
+
+namespace rdogm::dogm {
+
+const char* modeName(Mode m) { return m == Mode::kRadarCentric ? "radar_centric" : "hsbof_rs"; }
+const char* ismName(IsmType t) { return t == IsmType::kRadarFov ? "radar_fov" : "ray_cast"; }
+
+DogmParams DogmParams::defaults() {
+  DogmParams p;
+  p.applyMode(Mode::kRadarCentric);
+  return p;
+}
+
+void DogmParams::applyMode(Mode m) {
+  mode = m;
+  const bool rc = (m == Mode::kRadarCentric);
+  ism.type = rc ? IsmType::kRadarFov : IsmType::kRayCast;
+  state.rcs_weighting = true;  // part of the new state computation, used by both (IV-A)
+  correction.enabled = rc;
+  dynablox.enabled = rc;
+  particles.range_rate_sampling = rc;
+}
+
+int DogmParams::gridCells() const {
+  return static_cast<int>(std::lround(grid.size_m / grid.resolution_m));
+}
+
+namespace {
+
+[[noreturn]] void fail(const std::string& key, const std::string& problem) {
+  throw ConfigError("dogm config: key '" + key + "': " + problem);
+}
+
+// Reads the keys of one YAML map and refuses the ones nobody asked for.
+class MapReader {
+ public:
+  MapReader(const YAML::Node& node, std::string prefix) : node_(node), prefix_(std::move(prefix)) {
+    if (node_ && !node_.IsMap()) fail(prefix_.empty() ? "<root>" : prefix_, "expected a map");
+  }
+  std::string key(const std::string& k) const { return prefix_.empty() ? k : prefix_ + "." + k; }
+
+  template <typename T>
+  void get(const std::string& k, T& out) {
+    seen_.insert(k);
+    if (!node_) return;
+    const YAML::Node v = node_[k];
+    if (!v) return;
+    if (!v.IsScalar()) fail(key(k), "expected a scalar value");
+    try {
+      out = v.as<T>();
+    } catch (const YAML::Exception&) {
+      fail(key(k), std::string("cannot parse '") + v.Scalar() + "' as " + typeName<T>());
+    }
+  }
+  YAML::Node sub(const std::string& k) {
+    seen_.insert(k);
+    if (!node_) return YAML::Node();
+    return node_[k];
+  }
+  bool has(const std::string& k) const { return node_ && node_[k]; }
+  void finish() const {
+    if (!node_) return;
+    for (const auto& kv : node_) {
+      const std::string k = kv.first.as<std::string>();
+      if (!seen_.count(k)) fail(key(k), "unknown key");
+    }
+  }
+
+ private:
+  template <typename T>
+  static const char* typeName() {
+    if constexpr (std::is_same_v<T, bool>) return "a boolean";
+    if constexpr (std::is_same_v<T, std::string>) return "a string";
+    if constexpr (std::is_integral_v<T>) return "an integer";
+    return "a number";
+  }
+  YAML::Node node_;
+  std::string prefix_;
+  std::set<std::string> seen_;
+};
+
+}  // namespace
+
+DogmParams DogmParams::fromYaml(const YAML::Node& root) {
+  DogmParams p = defaults();
+  if (!root || root.IsNull()) return p;
+  MapReader r(root, "");
+  std::string mode_s = modeName(p.mode);
+  r.get("mode", mode_s);
+  if (mode_s == "radar_centric") {
+    p.applyMode(Mode::kRadarCentric);
+  } else if (mode_s == "hsbof_rs") {
+    p.applyMode(Mode::kHsbofRs);
+  } else {
+    fail("mode", "'" + mode_s + "' is not one of radar_centric, hsbof_rs");
+  }
+
+  {  // explicit per-modification switches override the mode preset
+    MapReader m(r.sub("modifications"), "modifications");
+    std::string ism_s = ismName(p.ism.type);
+    m.get("ism", ism_s);
+    if (ism_s == "radar_fov") {
+      p.ism.type = IsmType::kRadarFov;
+    } else if (ism_s == "ray_cast") {
+      p.ism.type = IsmType::kRayCast;
+    } else {
+      fail("modifications.ism", "'" + ism_s + "' is not one of radar_fov, ray_cast");
+    }
+    m.get("rcs_weighting", p.state.rcs_weighting);
+    m.get("measurement_correction", p.correction.enabled);
+    m.get("false_static_detection", p.dynablox.enabled);
+    m.get("range_rate_particle_sampling", p.particles.range_rate_sampling);
+    m.finish();
+  }
+  {
+    MapReader m(r.sub("grid"), "grid");
+    m.get("size_m", p.grid.size_m);
+    m.get("resolution_m", p.grid.resolution_m);
+    m.finish();
+  }
+  {
+    MapReader m(r.sub("ism"), "ism");
+    m.get("angular_bin_rad", p.ism.angular_bin_rad);
+    m.get("angular_sigma_factor", p.ism.angular_sigma_factor);
+    m.get("range_sigma_factor", p.ism.range_sigma_factor);
+    m.get("implicit_free_max_range_m", p.ism.implicit_free_max_range_m);
+    m.get("distance_gate_m", p.ism.distance_gate_m);
+    m.finish();
+  }
+  {
+    MapReader m(r.sub("state"), "state");
+    m.get("sigma_d_m", p.state.sigma_d_m);
+    m.get("vr_threshold_mps", p.state.vr_threshold_mps);
+    m.get("vr_noise_floor_mps", p.state.vr_noise_floor_mps);
+    m.finish();
+  }
+  {
+    MapReader m(r.sub("correction"), "correction");
+    m.get("s_l", p.correction.s_l);
+    m.get("d_l", p.correction.d_l);
+    m.get("velocity_threshold_mps", p.correction.velocity_threshold_mps);
+    m.get("velocity_sigma_mps", p.correction.velocity_sigma_mps);
+    m.finish();
+  }
+  {
+    MapReader m(r.sub("dynablox"), "dynablox");
+    m.get("t_static_cycles", p.dynablox.t_static_cycles);
+    m.get("t_free_cycles", p.dynablox.t_free_cycles);
+    m.get("free_confidence", p.dynablox.free_confidence);
+    m.finish();
+  }
+  {
+    MapReader m(r.sub("particles"), "particles");
+    long long max_particles = p.particles.max_particles;
+    m.get("max_particles", max_particles);
+    if (max_particles < 1 || max_particles > 50000000LL) {
+      fail("particles.max_particles", "must be in [1, 50000000]");
+    }
+    p.particles.max_particles = static_cast<std::uint32_t>(max_particles);
+    m.get("birth_per_cell", p.particles.birth_per_cell);
+    m.get("max_per_cell", p.particles.max_per_cell);
+    m.get("min_cell_dynamic", p.particles.min_cell_dynamic);
+    m.get("max_speed_mps", p.particles.max_speed_mps);
+    m.get("range_rate_sigma_mps", p.particles.range_rate_sigma_mps);
+    m.get("epsilon", p.particles.epsilon);
+    m.get("weight_gate_m", p.particles.weight_gate_m);
+    m.get("position_noise_m_per_sqrt_s", p.particles.position_noise_m_per_sqrt_s);
+    m.get("velocity_noise_mps_per_sqrt_s", p.particles.velocity_noise_mps_per_sqrt_s);
+    m.finish();
+  }
+  {
+    MapReader m(r.sub("prediction"), "prediction");
+    m.get("reference_dt_s", p.prediction.reference_dt_s);
+    m.get("free_to_unknown", p.prediction.free_to_unknown);
+    m.get("static_to_unknown", p.prediction.static_to_unknown);
+    m.get("dynamic_to_unknown", p.prediction.dynamic_to_unknown);
+    m.finish();
+  }
+  {
+    MapReader m(r.sub("time"), "time");
+    m.get("max_gap_s", p.time.max_gap_s);
+    long long max_det = p.time.max_detections;
+    m.get("max_detections", max_det);
+    if (max_det < 1 || max_det > 100000000LL) fail("time.max_detections", "must be in [1, 1e8]");
+    p.time.max_detections = static_cast<std::uint32_t>(max_det);
+    m.get("min_state_probability", p.time.min_state_probability);
+    m.finish();
+  }
+  r.finish();
+  p.validate();
+  return p;
+}
+
+DogmParams DogmParams::fromYamlFile(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw ConfigError("dogm config: cannot read file '" + path + "'");
+  } catch (const YAML::Exception& e) {
+    throw ConfigError("dogm config: '" + path + "' is not valid YAML: " + e.what());
+  }
+  return fromYaml(root);
+}
+
+namespace {
+void requireRange(const std::string& key, double v, double lo, double hi, bool lo_open = false) {
+  if (!std::isfinite(v)) fail(key, "must be finite");
+  const bool below = lo_open ? !(v > lo) : !(v >= lo);
+  if (below || !(v <= hi)) {
+    std::ostringstream s;
+    s << "value " << v << " outside " << (lo_open ? "(" : "[") << lo << ", " << hi << "]";
+    fail(key, s.str());
+  }
+}
+}  // namespace
+
+void DogmParams::validate() const {
+  constexpr double kBig = 1e9;
+  requireRange("grid.resolution_m", grid.resolution_m, 0.0, 10.0, true);
+  requireRange("grid.size_m", grid.size_m, grid.resolution_m, 1e5);
+  const double cells = grid.size_m / grid.resolution_m;
+  if (std::fabs(cells - std::round(cells)) > 1e-6 * cells) {
+    fail("grid.size_m", "must be a whole multiple of grid.resolution_m");
+  }
+  if (cells > 20000) fail("grid.size_m", "more than 20000 cells per side");
+  requireRange("ism.angular_bin_rad", ism.angular_bin_rad, 1e-5, 0.5);
+  requireRange("ism.angular_sigma_factor", ism.angular_sigma_factor, 0.0, 10.0);
+  requireRange("ism.range_sigma_factor", ism.range_sigma_factor, 0.0, 10.0);
+  requireRange("ism.implicit_free_max_range_m", ism.implicit_free_max_range_m, 0.0, kBig);
+  requireRange("ism.distance_gate_m", ism.distance_gate_m, 0.0, 1000.0);
+  requireRange("state.sigma_d_m", state.sigma_d_m, 0.0, 100.0, true);
+  requireRange("state.vr_threshold_mps", state.vr_threshold_mps, 0.0, 100.0);
+  requireRange("state.vr_noise_floor_mps", state.vr_noise_floor_mps, 0.0, 100.0, true);
+  requireRange("correction.s_l", correction.s_l, 0.0, 1.0);
+  requireRange("correction.d_l", correction.d_l, 0.0, 1.0);
+  requireRange("correction.velocity_threshold_mps", correction.velocity_threshold_mps, 0.0, 100.0);
+  requireRange("correction.velocity_sigma_mps", correction.velocity_sigma_mps, 0.0, 100.0, true);
+  if (dynablox.t_static_cycles < 1 || dynablox.t_static_cycles > 250) {
+    fail("dynablox.t_static_cycles", "must be in [1, 250]");
+  }
+  if (dynablox.t_free_cycles < 0 || dynablox.t_free_cycles > 250) {
+    fail("dynablox.t_free_cycles", "must be in [0, 250]");
+  }
+  requireRange("dynablox.free_confidence", dynablox.free_confidence, 0.0, 1.0, true);
+  if (particles.max_particles < 1 || particles.max_particles > 50000000u) {
+    fail("particles.max_particles", "must be in [1, 50000000]");
+  }
+  if (particles.birth_per_cell < 1 || particles.birth_per_cell > 10000) {
+    fail("particles.birth_per_cell", "must be in [1, 10000]");
+  }
+  if (particles.max_per_cell < 1 || particles.max_per_cell > 100000) {
+    fail("particles.max_per_cell", "must be in [1, 100000]");
+  }
+  requireRange("particles.min_cell_dynamic", particles.min_cell_dynamic, 0.0, 1.0);
+  requireRange("particles.max_speed_mps", particles.max_speed_mps, 0.0, 1000.0, true);
+  requireRange("particles.range_rate_sigma_mps", particles.range_rate_sigma_mps, 0.0, 100.0, true);
+  requireRange("particles.epsilon", particles.epsilon, 0.0, 1.0);
+  if (!(particles.epsilon < 1.0)) fail("particles.epsilon", "must be below 1");
+  requireRange("particles.weight_gate_m", particles.weight_gate_m, 0.0, 1000.0, true);
+  requireRange("particles.position_noise_m_per_sqrt_s", particles.position_noise_m_per_sqrt_s, 0.0,
+               100.0);
+  requireRange("particles.velocity_noise_mps_per_sqrt_s", particles.velocity_noise_mps_per_sqrt_s,
+               0.0, 100.0);
+  requireRange("prediction.reference_dt_s", prediction.reference_dt_s, 0.0, 100.0, true);
+  requireRange("prediction.free_to_unknown", prediction.free_to_unknown, 0.0, 1.0);
+  requireRange("prediction.static_to_unknown", prediction.static_to_unknown, 0.0, 1.0);
+  requireRange("prediction.dynamic_to_unknown", prediction.dynamic_to_unknown, 0.0, 1.0);
+  requireRange("time.max_gap_s", time.max_gap_s, 0.0, 1e6, true);
+  if (time.max_detections < 1) fail("time.max_detections", "must be at least 1");
+  requireRange("time.min_state_probability", time.min_state_probability, 0.0, 0.01);
+}
+
+}  // namespace rdogm::dogm

@@ -1,0 +1,62 @@
+# Radar-centric DOGM (Ronecker et al., Section III). SI units: m, s, m/s, rad.
+# Read by rdogm::dogm::DogmParams::fromYamlFile; unknown keys and bad values are refused.
+
+mode: radar_centric          # radar_centric (paper) | hsbof_rs (baseline: ray casting, no correction, no Dynablox)
+
+# Per-modification switches for ablations; each overrides the preset of `mode` when given.
+modifications:
+  ism: radar_fov                       # radar_fov (III-B-1 Radar-FOV-ISM) | ray_cast (Bresenham [26])
+  rcs_weighting: true                  # eqs. 10-12 (part of the new state computation, both modes)
+  measurement_correction: true         # eq. 14
+  false_static_detection: true         # Radar-Dynablox (III-B-3)
+  range_rate_particle_sampling: true   # radial birth velocity from the nearest range rate (III-B-4)
+
+grid:
+  size_m: 100.0          # side of the square ego-centred grid (500 x 500 cells)
+  resolution_m: 0.2      # cell side, paper IV-A
+
+ism:
+  angular_bin_rad: 0.00872664626   # 0.5 deg: angular sectors of the FOV for the free-space boundary
+  angular_sigma_factor: 2.0        # occupied footprint: +-2 sigma of the azimuth uncertainty (Werber [21])
+  range_sigma_factor: 2.0          # occupied footprint: +-2 sigma of the range uncertainty
+  implicit_free_max_range_m: 30.0  # implicit free space (Prophet [22]) in sectors without detection, capped here
+  distance_gate_m: 3.0             # f_d(d) treated as 0 beyond this (f_d(3 m) = 0.0044)
+
+state:
+  sigma_d_m: 1.0              # eq. 6, paper value
+  vr_threshold_mps: 0.5       # |v_r| above it counts as moving (paper Fig. 4)
+  vr_noise_floor_mps: 0.1     # lower bound of the range-rate noise in P(v_r != 0) = Phi((|v_r| - thr) / sigma)
+
+correction:
+  s_l: 0.5                      # eq. 14, paper value
+  d_l: 0.5                      # eq. 14, paper value
+  velocity_threshold_mps: 0.5   # P(v != 0) of a cell from its mean particle speed: threshold
+  velocity_sigma_mps: 0.5       # ... and softness of that step
+
+dynablox:
+  t_static_cycles: 4      # T_static, paper value ("e.g., 4 cycles")
+  t_free_cycles: 4        # T_free: required earlier high-confidence free cycles
+  free_confidence: 0.8    # P(free) that counts as high-confidence free space
+
+particles:
+  max_particles: 200000              # hard cap of the pool (births beyond it are refused and counted)
+  birth_per_cell: 16                 # particles created in each newly dynamic cell
+  max_per_cell: 32                   # resampling keeps at most this many per cell
+  min_cell_dynamic: 0.05             # cells with P(dyn) below this lose their particles
+  max_speed_mps: 30.0                # bound of sampled and predicted velocities [29]
+  range_rate_sigma_mps: 0.5          # f_r of eq. 16 (pdf of the range-rate difference) and radial birth spread
+  epsilon: 0.01                      # eq. 16 epsilon
+  weight_gate_m: 3.0                 # eq. 16 is applied to cells with a detection this close
+  position_noise_m_per_sqrt_s: 0.1   # process noise of the constant-velocity prediction
+  velocity_noise_mps_per_sqrt_s: 1.0 # process noise of the constant-velocity prediction
+
+prediction:
+  reference_dt_s: 0.1        # time step the entries of eq. 17 refer to; other dt use powers of dt / this
+  free_to_unknown: 0.1       # eq. 17, row 1 column 2 (paper value)
+  static_to_unknown: 0.1     # eq. 17, row 1 column 3 (paper value)
+  dynamic_to_unknown: 0.05   # eq. 17, row 1 column 4 (paper value)
+
+time:
+  max_gap_s: 1.0                 # a larger forward jump between scans resets the filter
+  max_detections: 20000          # larger scans are decimated deterministically (counted in the result)
+  min_state_probability: 0.0001  # floor of every state after an update (keeps cells responsive)

@@ -1,0 +1,520 @@
+// Each step of the DOGM against values worked by hand (eqs. 5-17), and the config reader.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "rdogm/dogm/cell_grid.hpp"
+#include "rdogm/dogm/cell_state_model.hpp"
+#include "rdogm/dogm/detections.hpp"
+#include "rdogm/dogm/ism.hpp"
+#include "rdogm/dogm/params.hpp"
+#include "rdogm/dogm/particle_set.hpp"
+#include "rdogm/dogm/prediction.hpp"
+#include "rdogm/dogm/probability.hpp"
+#include "rdogm/dogm/state_correction.hpp"
+#include "synthetic_radar.hpp"
+
+namespace rdogm::dogm {
+namespace {
+
+using testing::detect;
+using testing::ego;
+using testing::frontRadar;
+
+constexpr double kTol = 1e-6;
+
+// ---------------------------------------------------------------- eqs. 5-12
+
+TEST(CellStateModel, DistancePdfEq6AndFreeProbabilityEq7MatchHandValues) {
+  CellStateModel m(DogmParams::defaults().state);            // sigma_d = 1.0
+  EXPECT_NEAR(m.fd(0.0), 1.0 / std::sqrt(2.0 * kPi), kTol);  // 0.398942
+  EXPECT_NEAR(m.fd(1.0), 0.241971, kTol);
+  EXPECT_NEAR(m.fd(2.0), 0.053991, kTol);
+  EXPECT_NEAR(m.pFree(1.0), 1.0 - 0.241971, kTol);
+  EXPECT_NEAR(m.pFree(0.0), 0.601058, kTol);
+  EXPECT_DOUBLE_EQ(m.fd(std::numeric_limits<double>::infinity()), 0.0);
+}
+
+TEST(CellStateModel, RangeRateMovingProbabilityIsSmoothAroundThreshold) {
+  CellStateModel m(DogmParams::defaults().state);  // threshold 0.5 m/s
+  EXPECT_NEAR(m.pMoving(0.5, 0.1), 0.5, kTol);
+  EXPECT_NEAR(m.pMoving(-0.6, 0.1), 0.841345, kTol);  // Phi(1), sign does not matter
+  EXPECT_NEAR(m.pMoving(0.4, 0.1), 0.158655, kTol);
+  EXPECT_GT(m.pMoving(5.0, 0.1), 0.999999);
+  EXPECT_LT(m.pMoving(0.0, 0.1), 1e-6);
+  // The noise floor (0.1 m/s) widens a too-optimistic sensor sigma.
+  EXPECT_NEAR(m.pMoving(0.6, 0.01), 0.841345, kTol);
+}
+
+TEST(CellStateModel, OccupiedSplitEqs8And9BlendMeasurementAndPrior) {
+  // f_d = 0.4, P(v_r != 0) = 0.8, prior(static) = 0.3, prior(dyn) = 0.2
+  const auto sd = CellStateModel::occupiedSplit(0.4, 0.8, 0.3, 0.2);
+  EXPECT_NEAR(sd[1], 0.4 * 0.8 + 0.6 * 0.2, kTol);  // 0.44
+  EXPECT_NEAR(sd[0], 0.4 * 0.2 + 0.6 * 0.3, kTol);  // 0.26
+}
+
+TEST(CellStateModel, RcsMinMaxNormalisationEq11) {
+  const float rcs[3] = {-10.f, 0.f, 10.f};
+  float out[3];
+  CellStateModel::normaliseRcs(rcs, 3, out);
+  EXPECT_FLOAT_EQ(out[0], 0.0f);
+  EXPECT_FLOAT_EQ(out[1], 0.5f);
+  EXPECT_FLOAT_EQ(out[2], 1.0f);
+}
+
+TEST(CellStateModel, AllEqualRcsGivesWeightOneWithoutDividingByZero) {
+  const float rcs[4] = {5.f, 5.f, 5.f, 5.f};
+  float out[4] = {0, 0, 0, 0};
+  CellStateModel::normaliseRcs(rcs, 4, out);
+  for (float v : out) EXPECT_FLOAT_EQ(v, 1.0f);
+  const float one[1] = {-3.f};
+  float o1[1] = {0.f};
+  CellStateModel::normaliseRcs(one, 1, o1);
+  EXPECT_FLOAT_EQ(o1[0], 1.0f);
+}
+
+TEST(CellStateModel, RcsBlendEq12AndItsMassForm) {
+  const State4 p = {0.1, 0.2, 0.3, 0.4};
+  const State4 q = CellStateModel::blendRcs(p, 0.5);
+  EXPECT_NEAR(q[0], 0.30, kTol);
+  EXPECT_NEAR(q[1], 0.35, kTol);
+  EXPECT_NEAR(q[2], 0.40, kTol);
+  EXPECT_NEAR(q[3], 0.45, kTol);
+  const State4 m = CellStateModel::toMass(q);  // evidence scaled by rcs' = 0.5
+  EXPECT_NEAR(m[kF], 0.10, kTol);
+  EXPECT_NEAR(m[kS], 0.15, kTol);
+  EXPECT_NEAR(m[kD], 0.20, kTol);
+  EXPECT_NEAR(m[kU], 0.55, kTol);
+  // rcs' = 1: unchanged; rcs' = 0: the 0.5 vector, i.e. no information at all.
+  const State4 m1 = CellStateModel::toMass(CellStateModel::blendRcs(p, 1.0));
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(m1[k], p[k], kTol);
+  const State4 m0 = CellStateModel::toMass(CellStateModel::blendRcs(p, 0.0));
+  EXPECT_NEAR(m0[kU], 1.0, kTol);
+  EXPECT_NEAR(m0[kS] + m0[kD] + m0[kF], 0.0, kTol);
+}
+
+TEST(CellStateModel, CellVectorsPerClassFollowEqs7To9) {
+  CellStateModel m(DogmParams::defaults().state);
+  const State4 prior = {0.5, 0.2, 0.2, 0.1};
+  const State4 fr = m.cellVector(MeasClass::kFree, 1.0, 0.0, prior);
+  EXPECT_NEAR(fr[kF], 0.758029, kTol);
+  EXPECT_NEAR(fr[kU], 0.241971, kTol);
+  EXPECT_EQ(fr[kS], 0.0);
+  EXPECT_EQ(fr[kD], 0.0);
+  // Empty-scan / far free cell: d = inf -> P_free = 1.
+  const State4 far =
+      m.cellVector(MeasClass::kFree, std::numeric_limits<double>::infinity(), 0.0, prior);
+  EXPECT_NEAR(far[kF], 1.0, kTol);
+  // Occupied at d = 0 by a 5 m/s target: f_d = 0.398942, P(v_r!=0) = 1.
+  const double f0 = 0.398942280;
+  const State4 oc = m.cellVector(MeasClass::kOccupied, 0.0, 1.0, prior);
+  EXPECT_NEAR(oc[kD], f0 + (1 - f0) * 0.1, 1e-6);
+  EXPECT_NEAR(oc[kS], (1 - f0) * 0.2, 1e-6);
+  EXPECT_NEAR(oc[kU], 1.0 - oc[kD] - oc[kS], 1e-9);
+  EXPECT_EQ(oc[kF], 0.0);
+  // Unknown cell 1 m from a static detection: P_unk = 1 - f_d(1).
+  const State4 un = m.cellVector(MeasClass::kUnknown, 1.0, 0.0, prior);
+  EXPECT_NEAR(un[kU], 0.758029, kTol);
+  EXPECT_NEAR(un[kS], 0.241971, kTol);
+  EXPECT_NEAR(un[kD], 0.0, kTol);
+}
+
+TEST(BayesianUpdate, CombinationMatchesHandValuesWithConflictToUnknown) {
+  const State4 prior = {0.5, 0.2, 0.2, 0.1};
+  const State4 meas = {0.6, 0.4, 0.0, 0.0};
+  const State4 o = combine(prior, meas, 0.0);
+  // F = .2*.4 + .2*.6 + .5*.4 = .40, S = .2*.6 = .12, D = .1*.6 = .06, U = .5*.6 = .30,
+  // conflict = 1 - .88 = .12 (static/dynamic prior vs free measurement) -> unknown
+  EXPECT_NEAR(o[kF], 0.40, kTol);
+  EXPECT_NEAR(o[kS], 0.12, kTol);
+  EXPECT_NEAR(o[kD], 0.06, kTol);
+  EXPECT_NEAR(o[kU], 0.42, kTol);
+  // The no-information measurement leaves the cell unchanged.
+  const State4 same = combine(prior, {1.0, 0.0, 0.0, 0.0}, 0.0);
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(same[k], prior[k], kTol);
+  // An unknown cell takes the measurement.
+  const State4 fresh = combine({1.0, 0.0, 0.0, 0.0}, {0.3, 0.1, 0.6, 0.0}, 0.0);
+  EXPECT_NEAR(fresh[kS], 0.6, kTol);
+  // Agreeing evidence accumulates: 0.5 static twice gives 0.75.
+  const State4 twice = combine({0.5, 0.0, 0.5, 0.0}, {0.5, 0.0, 0.5, 0.0}, 0.0);
+  EXPECT_NEAR(twice[kS], 0.75, kTol);
+  // Total conflict is ignorance; the floor keeps every state reachable.
+  const State4 c = combine({0.0, 1.0, 0.0, 0.0}, {0.0, 0.0, 1.0, 0.0}, 1e-3);
+  EXPECT_GT(c[kU], 0.99);
+  for (int k = 0; k < 4; ++k) EXPECT_GE(c[k], 1e-3 * 0.99);
+  EXPECT_NEAR(c[0] + c[1] + c[2] + c[3], 1.0, 1e-12);
+}
+
+// ---------------------------------------------------------------- eq. 14 and Dynablox
+
+TEST(StateCorrection, Eq14ShiftsStaticToDynamicForAMovingCell) {
+  double s = 0.6, d = 0.2;
+  StateCorrection::correct(0.5, 0.5, 0.8, 0.2, s, d);
+  EXPECT_NEAR(s, 0.4 * 0.0 + (1 - 0.5 * 0.8) * 0.6 + 0.5 * 0.2 * 0.2, kTol);  // 0.38
+  EXPECT_NEAR(d, 0.5 * 0.8 * 0.6 + (1 - 0.5 * 0.2) * 0.2, kTol);              // 0.42
+  EXPECT_NEAR(s + d, 0.8, kTol);  // columns sum to 1: mass preserved
+  // A cell at rest moves dynamic evidence to static.
+  s = 0.0;
+  d = 0.6;
+  StateCorrection::correct(0.5, 0.5, 0.0, 1.0, s, d);
+  EXPECT_NEAR(s, 0.3, kTol);
+  EXPECT_NEAR(d, 0.3, kTol);
+}
+
+TEST(StateCorrection, CellWithoutParticlesIsLeftUnchanged) {
+  StateCorrection corr(DogmParams::defaults().correction);
+  ParticleSet ps;
+  ps.resetIndex(4);
+  ps.push(0.1, 0.1, 8.0f, 0.0f, 0.5f, 0, 1);
+  ps.sortByCell();
+  MeasurementGrid mg;
+  mg.push(0, MeasClass::kOccupied, 0, 0.0f);
+  mg.push(1, MeasClass::kOccupied, 0, 0.0f);
+  for (std::size_t k = 0; k < 2; ++k) {
+    mg.m_u[k] = 0.4f;
+    mg.m_s[k] = 0.6f;
+    mg.m_d[k] = 0.0f;
+  }
+  EXPECT_EQ(corr.apply(mg, ps), 1u);
+  EXPECT_FLOAT_EQ(mg.m_s[0], 0.6f);   // no particles: no velocity information
+  EXPECT_NEAR(mg.m_s[1], 0.3, 1e-6);  // 8 m/s: P(v!=0) = 1 -> half goes to dynamic (s_l = 0.5)
+  EXPECT_NEAR(mg.m_d[1], 0.3, 1e-6);
+}
+
+TEST(FalseStaticDetector, ConvertsAfterMoreThanTStaticCyclesOnlyAfterLongFree) {
+  DynabloxParams p = DogmParams::defaults().dynablox;  // T_static = 4, T_free = 4
+  FalseStaticDetector fsd(p);
+  CellGrid g;
+  g.resize(2, 1);
+  auto set = [&](int c, float u, float f, float s, float d) {
+    g.p_unknown[c] = u;
+    g.p_free[c] = f;
+    g.p_static[c] = s;
+    g.p_dynamic[c] = d;
+  };
+  // Cell 0: 5 high-confidence free cycles, then static. Cell 1: static without free history.
+  for (int i = 0; i < 5; ++i) {
+    set(0, 0.05f, 0.95f, 0.0f, 0.0f);
+    EXPECT_FALSE(fsd.observe(g, 0));
+  }
+  for (int i = 1; i <= 4; ++i) {
+    set(0, 0.1f, 0.1f, 0.7f, 0.1f);
+    set(1, 0.1f, 0.1f, 0.7f, 0.1f);
+    EXPECT_FALSE(fsd.observe(g, 0)) << "static cycle " << i;
+    EXPECT_FALSE(fsd.observe(g, 1));
+  }
+  set(0, 0.1f, 0.1f, 0.7f, 0.1f);
+  EXPECT_TRUE(fsd.observe(g, 0));  // 5th static cycle: > T_static
+  EXPECT_FLOAT_EQ(g.p_dynamic[0], 0.8f);
+  EXPECT_FLOAT_EQ(g.p_static[0], 0.0f);
+  EXPECT_EQ(g.argmax(0), kD);
+  set(1, 0.1f, 0.1f, 0.7f, 0.1f);
+  EXPECT_FALSE(fsd.observe(g, 1));  // never free: a real static object
+}
+
+// ---------------------------------------------------------------- eqs. 16, 17
+
+TEST(ParticleWeight, Eq16HandValueAndRangeRatePdf) {
+  EXPECT_NEAR(particleWeightEq16(0.3, 0.5, 0.01, 2.0), 0.3 * 0.5 * 0.7 * 0.99 * 2.0, 1e-12);
+  EXPECT_NEAR(rangeRatePdf(0.0, 0.5), 0.797885, kTol);
+  EXPECT_NEAR(rangeRatePdf(0.5, 0.5), 0.483941, kTol);
+  // A particle whose range rate matches gets more weight than one 1 m/s off.
+  EXPECT_GT(particleWeightEq16(0.3, rangeRatePdf(0.0, 0.5), 0.01, 1.0),
+            4.0 * particleWeightEq16(0.3, rangeRatePdf(1.0, 0.5), 0.01, 1.0));
+}
+
+TEST(OccupancyPrediction, Eq17AtTheReferenceStepMatchesThePaper) {
+  OccupancyPrediction pred(DogmParams::defaults().prediction);  // dt_ref = 0.1 s
+  const Matrix4 m = pred.transition(0.1, 0.3, 0.7);
+  const double expect[4][4] = {
+      {1.0, 0.1, 0.1, 0.05}, {0.0, 0.9, 0.0, 0.0}, {0.0, 0.0, 0.6, 0.7}, {0.0, 0.0, 0.3, 0.25}};
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) EXPECT_NEAR(m[r][c], expect[r][c], kTol) << r << "," << c;
+  }
+  for (int c = 0; c < 4; ++c) {
+    EXPECT_NEAR(m[0][c] + m[1][c] + m[2][c] + m[3][c], 1.0, 1e-12) << "column " << c;
+  }
+  // Limited by the part that goes to unknown: P(v!=0) = 1 -> 0.9, P(v=0) = 1 -> 0.95.
+  const Matrix4 lim = pred.transition(0.1, 1.0, 1.0);
+  EXPECT_NEAR(lim[kD][kS], 0.9, kTol);
+  EXPECT_NEAR(lim[kS][kS], 0.0, kTol);
+  EXPECT_NEAR(lim[kS][kD], 0.95, kTol);
+  EXPECT_NEAR(lim[kD][kD], 0.0, kTol);
+}
+
+TEST(OccupancyPrediction, TwoHalfStepsEqualOneStepAndZeroDtIsIdentity) {
+  OccupancyPrediction pred(DogmParams::defaults().prediction);
+  const State4 x = {0.1, 0.5, 0.3, 0.1};
+  const State4 one = OccupancyPrediction::apply(pred.transition(0.1, 0.0, 0.0), x);
+  const Matrix4 half = pred.transition(0.05, 0.0, 0.0);
+  const State4 two = OccupancyPrediction::apply(half, OccupancyPrediction::apply(half, x));
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(one[k], two[k], 1e-12);
+  EXPECT_NEAR(one[kF], 0.45, kTol);  // 0.9 * 0.5
+  const State4 same = OccupancyPrediction::apply(pred.transition(0.0, 0.7, 0.3), x);
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(same[k], x[k], 1e-12);
+}
+
+TEST(OccupancyPrediction, ConstantVelocityMotionInMetres) {
+  Rng rng(3);
+  double x = 1.0, y = 2.0;
+  float vx = 3.0f, vy = -4.0f;
+  moveParticle(0.5, 0.0, 0.0, 30.0, rng, x, y, vx, vy);
+  EXPECT_DOUBLE_EQ(x, 2.5);
+  EXPECT_DOUBLE_EQ(y, 0.0);
+  float fx = 40.0f, fy = 0.0f;
+  moveParticle(0.1, 0.0, 0.0, 30.0, rng, x, y, fx, fy);
+  EXPECT_NEAR(fx, 30.0f, 1e-4);  // bounded by the maximum speed
+}
+
+// ---------------------------------------------------------------- grid, particles
+
+TEST(CellGrid, ShiftMovesContentAndEnteringCellsAreUnknown) {
+  CellGrid g;
+  g.resize(3, 2);
+  for (int c = 0; c < 6; ++c) {
+    g.p_unknown[c] = 0.0f;
+    g.p_static[c] = 1.0f;
+    g.free_run[c] = static_cast<std::uint8_t>(c + 1);
+  }
+  g.shift(1, 0);  // new (c, r) = old (c + 1, r)
+  EXPECT_EQ(g.free_run[0], 2);
+  EXPECT_EQ(g.free_run[1], 3);
+  EXPECT_EQ(g.free_run[2], 0);
+  EXPECT_FLOAT_EQ(g.p_unknown[2], 1.0f);
+  EXPECT_FLOAT_EQ(g.p_static[2], 0.0f);
+  EXPECT_EQ(g.free_run[3], 5);
+  g.shift(0, -1);  // new row 1 = old row 0
+  EXPECT_EQ(g.free_run[3], 2);
+  EXPECT_FLOAT_EQ(g.p_unknown[0], 1.0f);
+}
+
+TEST(GridGeometry, CellWorldConversionsRoundTrip) {
+  GridGeometry g;
+  g.width = 500;
+  g.height = 500;
+  g.resolution_m = 0.2;
+  g.origin_x_m = -50.0;
+  g.origin_y_m = -50.0;
+  EXPECT_EQ(g.cellIndex(-50.0, -50.0), 0);
+  EXPECT_EQ(g.cellIndex(49.99, 49.99), 500 * 500 - 1);
+  EXPECT_EQ(g.cellIndex(50.0, 0.0), -1);
+  EXPECT_EQ(g.cellIndex(std::nan(""), 0.0), -1);
+  const int idx = g.cellIndex(1.05, -0.3);
+  double x = 0, y = 0;
+  g.cellCenter(idx, x, y);
+  EXPECT_NEAR(x, 1.1, 1e-9);
+  EXPECT_NEAR(y, -0.3, 1e-9);
+}
+
+TEST(ParticleSet, CountingSortBucketsByCellAndDropsOutside) {
+  ParticleSet ps;
+  ps.resetIndex(5);
+  const int cells[6] = {3, 1, -1, 3, 0, 1};
+  for (int i = 0; i < 6; ++i) ps.push(i, 0, 0, 0, 0.1f * (i + 1), i, cells[i]);
+  ps.sortByCell();
+  ASSERT_EQ(ps.size(), 5u);
+  EXPECT_EQ(ps.cellCount(0), 1u);
+  EXPECT_EQ(ps.cellCount(1), 2u);
+  EXPECT_EQ(ps.cellCount(2), 0u);
+  EXPECT_EQ(ps.cellCount(3), 2u);
+  EXPECT_EQ(ps.cellCount(4), 0u);
+  // stable: particle 1 before particle 5 in cell 1
+  EXPECT_DOUBLE_EQ(ps.x_m[ps.cellBegin(1)], 1.0);
+  EXPECT_DOUBLE_EQ(ps.x_m[ps.cellBegin(1) + 1], 5.0);
+  for (int c = 0; c < 5; ++c) {
+    for (auto i = ps.cellBegin(c); i < ps.cellEnd(c); ++i) EXPECT_EQ(ps.cell[i], c);
+  }
+}
+
+TEST(ParticleSet, SystematicResamplingKeepsCellMassAndPrefersHeavyParticles) {
+  ParticleSet ps;
+  ps.resetIndex(3);
+  // cell 0: one heavy (vx = 1) and three light (vx = 9); cell 1: 40 particles; cell 2: 2 particles
+  ps.push(0, 0, 1.f, 0, 0.97f, 0, 0);
+  for (int i = 0; i < 3; ++i) ps.push(0, 0, 9.f, 0, 0.01f, 0, 0);
+  for (int i = 0; i < 40; ++i) ps.push(0, 0, 0, 0, 1.f, 0, 1);
+  for (int i = 0; i < 2; ++i) ps.push(0, 0, 0, 0, 1.f, 0, 2);
+  ps.sortByCell();
+  const float mass[3] = {0.6f, 0.8f, 0.01f};
+  Rng rng(7);
+  ps.resamplePerCell(mass, 32, 0.05, rng);
+  EXPECT_EQ(ps.cellCount(0), 4u);
+  EXPECT_EQ(ps.cellCount(1), 32u);  // capped
+  EXPECT_EQ(ps.cellCount(2), 0u);   // below min mass: removed
+  EXPECT_NEAR(ps.cellWeight(0), 0.6, 1e-6);
+  EXPECT_NEAR(ps.cellWeight(1), 0.8, 1e-5);
+  int heavy = 0;
+  for (auto i = ps.cellBegin(0); i < ps.cellEnd(0); ++i) heavy += ps.vx_mps[i] == 1.f;
+  EXPECT_EQ(heavy, 4);  // 0.97 of the weight: every systematic pick lands on it
+}
+
+// ---------------------------------------------------------------- ISMs
+
+struct IsmFixture : ::testing::Test {
+  GridGeometry geom;
+  SensorMount mount = frontRadar();
+  EgoState e = ego(0, 0, 0);
+  DetectionSet dets;
+  DetectionIndex index;
+  MeasurementGrid meas;
+  void SetUp() override {
+    geom.width = geom.height = 500;
+    geom.resolution_m = 0.2;
+    geom.origin_x_m = geom.origin_y_m = -50.0;
+  }
+  void add(double x, double y, double sensor_yaw = 0.0) {
+    const double r = std::hypot(x, y);
+    dets.push(x, y, static_cast<float>(r), static_cast<float>(std::atan2(y, x) - sensor_yaw), 0.f,
+              0.f);
+  }
+  void build() { index.build(dets, -50, -50, 100, 3.0); }
+  int classAt(double x, double y) const {  // -1 when not in C_meas
+    const int c = geom.cellIndex(x, y);
+    for (std::size_t k = 0; k < meas.size(); ++k) {
+      if (meas.cell[k] == c) return static_cast<int>(meas.cls[k]);
+    }
+    return -1;
+  }
+};
+
+TEST_F(IsmFixture, RadarFovIsmFreeBeforeOccupiedAtUnknownBehindNothingOutsideFov) {
+  add(20.1, 0.1);
+  build();
+  RadarFovIsm ism(DogmParams::defaults().ism);
+  ism.compute(geom, {0, 0, 0}, mount, dets, index, meas);
+  EXPECT_EQ(classAt(10.1, 0.1), static_cast<int>(MeasClass::kFree));
+  EXPECT_EQ(classAt(20.1, 0.1), static_cast<int>(MeasClass::kOccupied));
+  // angular uncertainty: +-2 sigma (2 deg) at 20 m is +-0.7 m, plus half a cell
+  EXPECT_EQ(classAt(20.1, 0.7), static_cast<int>(MeasClass::kOccupied));
+  EXPECT_EQ(classAt(21.5, 0.1), static_cast<int>(MeasClass::kUnknown));  // shadow, near
+  EXPECT_EQ(classAt(30.1, 0.1), -1);                                     // shadow, far: no evidence
+  // implicit free space in sectors without a detection: the neighbour's range held to the edge
+  EXPECT_EQ(classAt(10.1, 10.1), static_cast<int>(MeasClass::kFree));
+  EXPECT_EQ(classAt(-5.1, 0.1), -1);  // behind the sensor: outside the FOV
+  EXPECT_EQ(classAt(2.1, 8.1), -1);   // 75 deg off boresight
+  EXPECT_EQ(classAt(0.1, 0.1), -1);   // blind zone
+  // work proportional to the FOV part, not the grid
+  EXPECT_LT(meas.size(), 250000u / 4);
+}
+
+TEST_F(IsmFixture, RadarFovIsmInterpolatesFreeRangeBetweenDetections) {
+  // Detections at -20 deg / 10 m and +20 deg / 20 m; straight ahead the free range is ~15 m.
+  const double a = 20.0 * kPi / 180.0;
+  add(10 * std::cos(a), -10 * std::sin(a));
+  add(20 * std::cos(a), 20 * std::sin(a));
+  build();
+  RadarFovIsm ism(DogmParams::defaults().ism);
+  ism.compute(geom, {0, 0, 0}, mount, dets, index, meas);
+  EXPECT_EQ(classAt(13.9, 0.1), static_cast<int>(MeasClass::kFree));
+  EXPECT_NE(classAt(16.5, 0.1), static_cast<int>(MeasClass::kFree));
+}
+
+TEST_F(IsmFixture, RadarFovIsmEmptyScanIsFreeUpToTheImplicitRange) {
+  build();
+  RadarFovIsm ism(DogmParams::defaults().ism);  // implicit_free_max_range_m = 30
+  ism.compute(geom, {0, 0, 0}, mount, dets, index, meas);
+  EXPECT_EQ(classAt(25.1, 0.1), static_cast<int>(MeasClass::kFree));
+  EXPECT_EQ(classAt(5.1, 8.1), static_cast<int>(MeasClass::kFree));
+  EXPECT_EQ(classAt(35.1, 0.1), -1);
+  for (std::size_t k = 0; k < meas.size(); ++k) ASSERT_EQ(meas.cls[k], MeasClass::kFree);
+}
+
+TEST_F(IsmFixture, RadarFovIsmFollowsTheSensorYaw) {
+  add(0.1, 20.1, kPi / 2);  // sensor looking along +y
+  build();
+  RadarFovIsm ism(DogmParams::defaults().ism);
+  ism.compute(geom, {0, 0, kPi / 2}, mount, dets, index, meas);
+  EXPECT_EQ(classAt(0.1, 20.1), static_cast<int>(MeasClass::kOccupied));
+  EXPECT_EQ(classAt(0.1, 10.1), static_cast<int>(MeasClass::kFree));
+  EXPECT_EQ(classAt(10.1, 0.1), -1);
+}
+
+TEST_F(IsmFixture, RayCastIsmMarksOnlyTheRay) {
+  add(10.1, 0.1);
+  build();
+  RayCastIsm ism;
+  ism.compute(geom, {0, 0, 0}, mount, dets, meas);
+  EXPECT_EQ(classAt(5.1, 0.1), static_cast<int>(MeasClass::kFree));
+  EXPECT_EQ(classAt(10.1, 0.1), static_cast<int>(MeasClass::kOccupied));
+  EXPECT_EQ(classAt(5.1, 1.1), -1);   // no angular spread
+  EXPECT_EQ(classAt(11.1, 0.1), -1);  // nothing behind
+  EXPECT_EQ(meas.size(), 51u);        // 50 free cells + the hit
+}
+
+// ---------------------------------------------------------------- config
+
+TEST(Config, DefaultsAreThePaperValues) {
+  const DogmParams p = DogmParams::defaults();
+  EXPECT_NO_THROW(p.validate());
+  EXPECT_EQ(p.gridCells(), 500);
+  EXPECT_DOUBLE_EQ(p.grid.resolution_m, 0.2);
+  EXPECT_DOUBLE_EQ(p.state.sigma_d_m, 1.0);
+  EXPECT_DOUBLE_EQ(p.state.vr_threshold_mps, 0.5);
+  EXPECT_DOUBLE_EQ(p.correction.s_l, 0.5);
+  EXPECT_DOUBLE_EQ(p.correction.d_l, 0.5);
+  EXPECT_EQ(p.dynablox.t_static_cycles, 4);
+  EXPECT_EQ(p.mode, Mode::kRadarCentric);
+  EXPECT_EQ(p.ism.type, IsmType::kRadarFov);
+}
+
+TEST(Config, RepositoryFileLoadsAndMatchesDefaults) {
+  const DogmParams p = DogmParams::fromYamlFile(std::string(RDOGM_CONFIG_DIR) + "/dogm.yaml");
+  const DogmParams d = DogmParams::defaults();
+  EXPECT_EQ(p.mode, d.mode);
+  EXPECT_EQ(p.gridCells(), d.gridCells());
+  EXPECT_DOUBLE_EQ(p.state.sigma_d_m, d.state.sigma_d_m);
+  EXPECT_DOUBLE_EQ(p.ism.angular_bin_rad, d.ism.angular_bin_rad);
+  EXPECT_EQ(p.particles.max_particles, d.particles.max_particles);
+  EXPECT_DOUBLE_EQ(p.prediction.dynamic_to_unknown, d.prediction.dynamic_to_unknown);
+  EXPECT_DOUBLE_EQ(p.time.max_gap_s, d.time.max_gap_s);
+  EXPECT_EQ(p.dynablox.t_free_cycles, d.dynablox.t_free_cycles);
+}
+
+std::string errorOf(const std::string& yaml) {
+  try {
+    DogmParams::fromYaml(YAML::Load(yaml));
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Config, BadValuesAreRefusedNamingTheKey) {
+  EXPECT_NE(errorOf("grid: {resolution_m: -0.2}").find("grid.resolution_m"), std::string::npos);
+  EXPECT_NE(errorOf("grid: {size_m: 100.1}").find("grid.size_m"), std::string::npos);
+  EXPECT_NE(errorOf("correction: {s_l: 1.5}").find("correction.s_l"), std::string::npos);
+  EXPECT_NE(errorOf("state: {sigma_d_m: abc}").find("state.sigma_d_m"), std::string::npos);
+  EXPECT_NE(errorOf("dynablox: {t_static_cycles: 0}").find("dynablox.t_static_cycles"),
+            std::string::npos);
+  EXPECT_NE(errorOf("particles: {max_particles: -5}").find("particles.max_particles"),
+            std::string::npos);
+  EXPECT_NE(errorOf("mode: lidar").find("mode"), std::string::npos);
+  EXPECT_NE(errorOf("modifications: {ism: bresenham}").find("modifications.ism"),
+            std::string::npos);
+  EXPECT_NE(errorOf("grid: {size_mm: 3}").find("grid.size_mm"), std::string::npos);
+  EXPECT_NE(errorOf("gird: {size_m: 3}").find("gird"), std::string::npos);
+  EXPECT_NE(errorOf("grid: 5").find("grid"), std::string::npos);
+  EXPECT_NE(errorOf("time: {max_gap_s: .nan}").find("time.max_gap_s"), std::string::npos);
+  EXPECT_EQ(errorOf("grid: {size_m: 50}"), "");
+  EXPECT_THROW(DogmParams::fromYamlFile("/nonexistent/dogm.yaml"), ConfigError);
+}
+
+TEST(Config, ModeSelectsPresetAndSwitchesOverride) {
+  const DogmParams h = DogmParams::fromYaml(YAML::Load("mode: hsbof_rs"));
+  EXPECT_EQ(h.mode, Mode::kHsbofRs);
+  EXPECT_EQ(h.ism.type, IsmType::kRayCast);
+  EXPECT_FALSE(h.correction.enabled);
+  EXPECT_FALSE(h.dynablox.enabled);
+  EXPECT_TRUE(h.state.rcs_weighting);
+  const DogmParams a = DogmParams::fromYaml(
+      YAML::Load("mode: radar_centric\nmodifications: {false_static_detection: false, ism: "
+                 "ray_cast}"));
+  EXPECT_FALSE(a.dynablox.enabled);
+  EXPECT_TRUE(a.correction.enabled);
+  EXPECT_EQ(a.ism.type, IsmType::kRayCast);
+}
+
+}  // namespace
+}  // namespace rdogm::dogm
