@@ -18,7 +18,7 @@ endif()
 if(TARGET rdogm_sim AND TARGET dogm_sim)
   rdogm_add_gtest(test_bridge_sim
     SOURCES sim_test.cpp
-    LIBS rdogm_sim rdogm_radarscenes
+    LIBS rdogm_sim rdogm_radarscenes nlohmann_json::nlohmann_json
     TIMEOUT 600)
   add_dependencies(test_bridge_sim dogm_sim)
 endif()

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 #include <vector>
@@ -282,14 +283,14 @@ TEST(DogmSim, RadarScenesSensorSetUsesTheRealMountingsAt13Hz) {
   EXPECT_DOUBLE_EQ(ds.sensors()[1].yaw_rad, -0.436185662);
   EXPECT_DOUBLE_EQ(ds.sensors()[3].y_m, 0.873);
   EXPECT_NEAR(ds.sensors()[0].fov_half_rad, 70.0 * M_PI / 180.0, 1e-9);
-  auto reader = rs::SequenceReader::open(ds, "sequence_1");
+  // Scans per sensor from scenes.json (includes scans that saw nothing): about 13.5 Hz each.
+  std::ifstream in(out / "sequence_1" / "scenes.json");
+  const auto scenes = nlohmann::json::parse(in);
   std::map<int, int> per_sensor;
-  rs::ScanRecord rec;
-  while (reader.next(rec)) ++per_sensor[rec.scan.sensor.id];
-  per_sensor.clear();
-  const auto scenes =
-      rs::SequenceReader::open(ds, "sequence_1").numScenes();  // includes empty scans
-  EXPECT_NEAR(static_cast<double>(scenes) / 4.0 / 4.0, 13.5, 1.0);
+  for (const auto& [ts, scene] : scenes["scenes"].items())
+    ++per_sensor[scene["sensor_id"].get<int>()];
+  ASSERT_EQ(per_sensor.size(), 4u);
+  for (const auto& [id, n] : per_sensor) EXPECT_NEAR(n / 4.0, 13.5, 0.6) << "sensor " << id;
 }
 
 TEST(DogmSim, BadArgumentsExit2WithOneLineAndWriteNothing) {
