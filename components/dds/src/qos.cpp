@@ -18,6 +18,11 @@ TopicQos TopicQos::mapState() {
 TopicQos TopicQos::reliableVolatile(std::int32_t depth) {
   return TopicQos{Reliability::kReliable, Durability::kVolatile, depth, 0.1};
 }
+TopicQos TopicQos::lossless(std::int32_t max_samples) {
+  TopicQos q = reliableVolatile(max_samples);
+  q.keep_all = true;
+  return q;
+}
 
 namespace {
 
@@ -29,7 +34,7 @@ void applyCommon(const TopicQos& q, QosT& qos) {
   qos.durability().kind = q.durability == Durability::kTransientLocal
                               ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
                               : fdds::VOLATILE_DURABILITY_QOS;
-  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  qos.history().kind = q.keep_all ? fdds::KEEP_ALL_HISTORY_QOS : fdds::KEEP_LAST_HISTORY_QOS;
   qos.history().depth = q.depth;
   // Unbounded sequences: preallocate and grow as needed rather than reserve the worst case.
   qos.endpoint().history_memory_policy =
@@ -56,6 +61,7 @@ fdds::DataWriterQos toWriterQos(const TopicQos& q) {
   qos.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
   qos.reliable_writer_qos().times.heartbeatPeriod = toDuration(q.heartbeat_period_s);
   qos.reliable_writer_qos().times.nackResponseDelay = toDuration(0.0);
+  qos.reliability().max_blocking_time = toDuration(q.max_blocking_time_s);
   return qos;
 }
 

@@ -20,6 +20,12 @@ struct TopicQos {
   std::int32_t depth = 10;  ///< KEEP_LAST depth
   /// Writer heartbeat period: how soon a lost fragment of a large sample is repaired.
   double heartbeat_period_s = 0.1;
+  /// KEEP_ALL instead of KEEP_LAST, bounded by `depth` samples: lossless flow control. A full
+  /// KEEP_ALL reader stops acknowledging until the application takes, and a KEEP_ALL writer's
+  /// write() then blocks (up to max_blocking_time_s) instead of dropping the oldest sample.
+  /// History kind is not part of QoS matching: such endpoints match KEEP_LAST peers too.
+  bool keep_all = false;
+  double max_blocking_time_s = 1.0;
 
   /// ROS 2 default QoS: reliable, volatile, keep last 10.
   static TopicQos ros2Default(std::int32_t depth = 10);
@@ -29,6 +35,8 @@ struct TopicQos {
   static TopicQos mapState();
   /// Reliable, volatile, keep last `depth` (the project's stream topics).
   static TopicQos reliableVolatile(std::int32_t depth);
+  /// Reliable, volatile, KEEP_ALL bounded by `max_samples`: nothing is ever dropped.
+  static TopicQos lossless(std::int32_t max_samples);
 };
 
 eprosima::fastdds::dds::DataWriterQos toWriterQos(const TopicQos& q);

@@ -1,0 +1,145 @@
+// dogm_bridge: the sensor bridge. Publishes one rdogm_msgs/RadarScan per radar scan of a
+// RadarScenes-layout sequence (real or simulated) on rt/radar/scan, paced in real time × --rate
+// (0: as fast as the subscribers keep up, lossless), with the ego pose and velocities filled.
+// Exits 0 at the end of the sequence once every sample is acknowledged.
+// (The ROS 2 input mode, --ros2-input, belongs to the ROS 2 interop work.)
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "rdogm/convert/convert.hpp"
+#include "rdogm/dds/endpoint.hpp"
+#include "rdogm/dds/shutdown.hpp"
+#include "rdogm/dds/topics.hpp"
+#include "rdogm/radarscenes/dataset.hpp"
+#include "rdogm/radarscenes/format_error.hpp"
+#include "rdogm/radarscenes/sequence_reader.hpp"
+#include "rdogm_msgs/msg/RadarScanPubSubTypes.h"
+
+#ifndef RDOGM_CONFIG_DIR
+#define RDOGM_CONFIG_DIR "config"
+#endif
+
+namespace {
+
+int fail(const std::string& message) {
+  std::fprintf(stderr, "dogm_bridge: %s\n", message.c_str());
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"dogm_bridge: publishes a RadarScenes-layout sequence as rdogm_msgs/RadarScan on "
+               "rt/radar/scan"};
+  std::string dataset_dir, sequence, profiles;
+  std::string config = std::string(RDOGM_CONFIG_DIR) + "/sim/radarscenes_reader.yaml";
+  double rate = 1.0;
+  std::optional<int> domain;
+  int wait_readers = 1;
+  double match_timeout_s = 30.0;
+  double progress_period_s = 1.0;
+  app.add_option("--dataset", dataset_dir, "RadarScenes-layout dataset folder")->required();
+  app.add_option("--sequence", sequence, "sequence name, e.g. sequence_1")->required();
+  app.add_option("--rate", rate, "replay speed: 1 = real time, 2 = twice as fast, 0 = as fast as "
+                                 "the subscribers keep up (nothing dropped)")
+      ->check(CLI::Range(0.0, 1000.0));
+  app.add_option("--config", config, "reader options (YAML)");
+  app.add_option("--domain", domain, "DDS domain id (default: ROS_DOMAIN_ID, else 0)");
+  app.add_option("--profiles", profiles, "Fast DDS XML profiles file");
+  app.add_option("--wait-readers", wait_readers, "subscribers to wait for before the first scan")
+      ->check(CLI::Range(0, 100));
+  app.add_option("--match-timeout", match_timeout_s, "seconds to wait for them")
+      ->check(CLI::Range(0.0, 3600.0));
+  app.add_option("--progress-period", progress_period_s, "seconds between progress lines")
+      ->check(CLI::Range(0.1, 3600.0));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    return fail(e.what());
+  }
+
+  std::optional<rdogm::radarscenes::SequenceReader> reader;
+  try {
+    const auto options = rdogm::radarscenes::ReaderOptions::fromYaml(config);
+    const auto dataset = rdogm::radarscenes::Dataset::open(dataset_dir, options);
+    reader.emplace(rdogm::radarscenes::SequenceReader::open(dataset, sequence));
+  } catch (const std::exception& e) {
+    return fail(e.what());
+  }
+
+  rdogm::dds::installShutdownHandlers();
+  try {
+    rdogm::dds::ParticipantOptions popts;
+    popts.domain_id = rdogm::dds::resolveDomainId(domain);
+    popts.name = "dogm_bridge";
+    popts.profiles_file = profiles;
+    rdogm::dds::Participant participant(popts);
+    rdogm::dds::Writer<rdogm_msgs::msg::RadarScanPubSubType> writer(
+        participant, rdogm::dds::topics::kRadarScan, rdogm::dds::topics::radarScanLosslessQos());
+    if (wait_readers > 0 &&
+        !writer.waitForMatch(wait_readers, std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                               std::chrono::duration<double>(match_timeout_s)))) {
+      return fail("no subscriber on " + std::string(rdogm::dds::topics::kRadarScan) + " within " +
+                  std::to_string(match_timeout_s) + " s (domain " +
+                  std::to_string(popts.domain_id) + ")");
+    }
+
+    const std::size_t total = reader->scanTimestamps().size();
+    std::fprintf(stderr, "dogm_bridge: %s: %zu scans, rate %g, domain %d\n", sequence.c_str(),
+                 total, rate, popts.domain_id);
+    rdogm::radarscenes::ScanRecord record;
+    rdogm_msgs::msg::RadarScan msg;
+    const auto wall_start = std::chrono::steady_clock::now();
+    auto next_progress = wall_start;
+    std::int64_t first_us = 0;
+    std::size_t sent = 0;
+    bool first = true;
+    while (!rdogm::dds::shutdownRequested() && reader->next(record)) {
+      if (first) {
+        first_us = record.scan.timestamp_us;
+        first = false;
+      }
+      if (rate > 0.0) {
+        const double offset_s = static_cast<double>(record.scan.timestamp_us - first_us) * 1e-6 / rate;
+        const auto due = wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                          std::chrono::duration<double>(offset_s));
+        const auto now = std::chrono::steady_clock::now();
+        if (due > now && rdogm::dds::waitForShutdown(due - now)) break;
+      }
+      rdogm::convert::toMsg(record.scan, msg);
+      // A bounded KEEP_ALL writer blocks while the subscribers are behind; retry until they catch
+      // up (or we are asked to stop), so no scan is ever dropped.
+      while (!writer.write(msg)) {
+        if (rdogm::dds::shutdownRequested()) break;
+        if (writer.matchedReaders() == 0) {
+          return fail("subscriber lost while publishing scan " + std::to_string(sent));
+        }
+      }
+      ++sent;
+      const auto now = std::chrono::steady_clock::now();
+      if (now >= next_progress) {
+        const double elapsed = std::chrono::duration<double>(now - wall_start).count();
+        std::fprintf(stderr, "dogm_bridge: scans %zu/%zu (%.1f %%), %.1f scans/s\n", sent, total,
+                     total ? 100.0 * static_cast<double>(sent) / static_cast<double>(total) : 100.0,
+                     elapsed > 0 ? static_cast<double>(sent) / elapsed : 0.0);
+        next_progress = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                  std::chrono::duration<double>(progress_period_s));
+      }
+    }
+    if (!writer.waitForAcknowledgments(std::chrono::seconds(30))) {
+      return fail("not every scan was acknowledged within 30 s");
+    }
+    std::fprintf(stderr, "dogm_bridge: done: %zu scans published; reader %s\n", sent,
+                 reader->stats().summary().c_str());
+    return rdogm::dds::shutdownRequested() && sent < total ? 130 : 0;
+  } catch (const std::exception& e) {
+    return fail(e.what());
+  }
+}
