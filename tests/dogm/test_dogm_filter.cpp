@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "rdogm/dogm/dogm_filter.hpp"
+#include "rdogm/dogm/probability.hpp"
 #include "synthetic_radar.hpp"
 
 namespace rdogm::dogm {
@@ -291,5 +292,325 @@ TEST(DogmFilter, CrossingTargetStaysDynamicThroughZeroRangeRateInRadarCentric) {
   EXPECT_GT(rc.dyn_fraction_at_crossing - hs.dyn_fraction_at_crossing, 0.4);
 }
 
+TEST(DogmFilter, SlowObjectInLongFreeSpaceTurnsDynamicByDynabloxAfterTStaticCycles) {
+  for (const bool dynablox : {true, false}) {
+    DogmParams p = DogmParams::defaults();  // T_static = 4, T_free = 4
+    p.dynablox.enabled = dynablox;
+    DogmFilter f(p, 3);
+    const SensorMount m = frontRadar();
+    const EgoState e = ego(0, 0, 0);
+    const auto wall = segment(e, m, 25.0, -8.0, 25.0, 8.0, 0.25);
+    const double xo = 12.05, yo = 0.05;
+    for (int k = 0; k < 10; ++k) f.update(scan(k * kStepUs, m, e, wall));
+    const int c = f.geometry().cellIndex(xo, yo);
+    ASSERT_EQ(f.cells().argmax(c), kF);
+    ASSERT_GE(f.cells().p_free[c], p.dynablox.free_confidence);
+    // A pedestrian-sized object appears, moving so slowly that its range rate is ~0.
+    int first_static = -1, first_dynamic = -1;
+    std::vector<int> states;
+    for (int k = 10; k < 30; ++k) {
+      auto d = wall;
+      append(d, segment(e, m, xo, yo - 0.3, xo, yo + 0.3, 0.1, 0.0, 0.1));
+      const UpdateResult r = f.update(scan(k * kStepUs, m, e, d));
+      ASSERT_EQ(invariantViolation(f), "");
+      const int a = f.cells().argmax(c);
+      states.push_back(a);
+      if (a == kS && first_static < 0) first_static = k;
+      if (a == kD && first_dynamic < 0) {
+        first_dynamic = k;
+        EXPECT_GT(r.false_static_cells, 0u);
+      }
+    }
+    ASSERT_GE(first_static, 0) << "the object never became static";
+    if (dynablox) {
+      // static in cycles first_static .. first_static + 3 (4 = T_static cycles), dynamic in the 5th
+      ASSERT_EQ(first_dynamic, first_static + p.dynablox.t_static_cycles)
+          << "first static " << first_static;
+      for (int k = first_static; k < first_dynamic; ++k) EXPECT_EQ(states[k - 10], kS) << k;
+      EXPECT_EQ(states.back(), kD);  // and it stays dynamic while the object is there
+      EXPECT_GT(f.particles().cellCount(c), 0u);
+    } else {
+      EXPECT_EQ(first_dynamic, -1);
+      EXPECT_EQ(states.back(), kS);
+    }
+  }
+}
+
+TEST(DogmFilter, EgoRotationBy90DegreesKeepsStaticWallInItsWorldCells) {
+  DogmFilter f(DogmParams::defaults(), 1);
+  const auto pts = linePoints(20.0, -4.0, 20.0, 4.0, 0.2);
+  {
+    const SensorMount front = frontRadar(1, 0.0);
+    const EgoState e = ego(0, 0, 0);
+    const auto wall = segment(e, front, 20.0, -5.0, 20.0, 5.0, 0.25);
+    for (int k = 0; k < 3; ++k) f.update(scan(k * kStepUs, front, e, wall));
+  }
+  ASSERT_GE(fractionWithState(f, pts, kS), 0.95);
+  // The vehicle turns left by 90 deg; its right-looking radar now sees the same wall. The wall
+  // is at vehicle (y_w, -20): a filter ignoring the yaw would put it at world (y_w, -20).
+  const SensorMount right = frontRadar(2, -kPi / 2);
+  const EgoState e = ego(0, 0, kPi / 2);
+  const auto wall = segment(e, right, 20.0, -5.0, 20.0, 5.0, 0.25);
+  ASSERT_NEAR(wall.front().y_m, -20.0, 1e-9);
+  for (int k = 3; k < 6; ++k) {
+    ASSERT_EQ(f.update(scan(k * kStepUs, right, e, wall)).status, UpdateStatus::kOk);
+  }
+  EXPECT_GE(fractionWithState(f, pts, kS), 0.95);
+  EXPECT_EQ(fractionWithState(f, linePoints(-4.0, -20.0, 4.0, -20.0, 0.2), kS), 0.0);
+  EXPECT_EQ(fractionWithState(f, linePoints(-4.0, 20.0, 4.0, 20.0, 0.2), kS), 0.0);
+  const int c = f.geometry().cellIndex(20.05, 0.05);
+  EXPECT_GT(f.cells().p_static[c], 0.95f);
+}
+
+TEST(DogmFilter, EgoTranslationByFractionalCellsKeepsTheRemainder) {
+  DogmFilter f(DogmParams::defaults(), 1);
+  const SensorMount m = frontRadar();
+  const double res = 0.2;
+  const auto pts = linePoints(20.0, -4.0, 20.0, 4.0, 0.2);
+  auto run = [&](double ex, int k) {
+    const EgoState e = ego(ex, 0, 0);
+    return f.update(scan(k * kStepUs, m, e, segment(e, m, 20.0, -5.0, 20.0, 5.0, 0.25)));
+  };
+  for (int k = 0; k < 3; ++k) run(0.0, k);
+  const double x0 = f.geometry().origin_x_m;
+  EXPECT_DOUBLE_EQ(x0, -50.0);
+  const int wall_cell_before = f.geometry().cellIndex(20.05, 0.05);
+  const float ps_before = f.cells().p_static[wall_cell_before];
+  run(1.3 * res, 3);  // 1.3 cells: the grid moves by one whole cell
+  EXPECT_NEAR(f.geometry().origin_x_m, x0 + 1 * res, 1e-9);
+  EXPECT_EQ(f.geometry().cellIndex(20.05, 0.05), wall_cell_before - 1);
+  EXPECT_GE(fractionWithState(f, pts, kS), 0.95);
+  EXPECT_GE(f.cells().p_static[wall_cell_before - 1], ps_before * 0.99f);
+  run(2.6 * res, 4);  // another 1.3 cells: 2.6 in total -> 3 cells, not 1 + 1
+  EXPECT_NEAR(f.geometry().origin_x_m, x0 + 3 * res, 1e-9);
+  EXPECT_GE(fractionWithState(f, pts, kS), 0.95);
+  // The ego stays within half a cell of the grid centre.
+  const double centre = f.geometry().origin_x_m + 0.5 * f.geometry().width * res;
+  EXPECT_LE(std::fabs(centre - 2.6 * res), 0.5 * res + 1e-9);
+}
+
+TEST(DogmFilter, NonFiniteDetectionsAreRejectedAndCountedTheRestUsed) {
+  DogmFilter f(DogmParams::defaults(), 1);
+  const SensorMount m = frontRadar();
+  const EgoState e = ego(0, 0, 0);
+  auto d = segment(e, m, 20.0, -1.0, 20.0, 1.0, 0.5);  // 5 detections
+  ASSERT_EQ(d.size(), 5u);
+  Detection bad = d[0];
+  bad.x_m = std::nan("");
+  d.push_back(bad);
+  bad = d[1];
+  bad.range_rate_compensated_mps = std::numeric_limits<double>::infinity();
+  d.push_back(bad);
+  bad = d[2];
+  bad.rcs_dbsm = -std::numeric_limits<double>::infinity();
+  d.push_back(bad);
+  const UpdateResult r = f.update(scan(0, m, e, d));
+  EXPECT_EQ(r.status, UpdateStatus::kOk);
+  EXPECT_EQ(r.detections_rejected, 3u);
+  EXPECT_EQ(r.detections_used, 5u);
+  EXPECT_EQ(invariantViolation(f), "");
+  EXPECT_EQ(argmaxAt(f, 10.0, 0.0), kF);
+  // Only non-finite detections: a valid empty update.
+  std::vector<Detection> only_bad(3, bad);
+  const UpdateResult r2 = f.update(scan(kStepUs, m, e, only_bad));
+  EXPECT_EQ(r2.status, UpdateStatus::kEmptyScan);
+  EXPECT_EQ(r2.detections_rejected, 3u);
+  EXPECT_EQ(invariantViolation(f), "");
+}
+
+TEST(DogmFilter, TimestampGoingBackIsSkippedAndChangesNothing) {
+  DogmFilter f(DogmParams::defaults(), 1);
+  const SensorMount m = frontRadar();
+  const EgoState e = ego(0, 0, 0);
+  const auto wall = segment(e, m, 20.0, -5.0, 20.0, 5.0, 0.25);
+  f.update(scan(100000, m, e, wall));
+  GridSnapshot before, after;
+  f.snapshot(before);
+  const UpdateResult r = f.update(scan(50000, m, e, {}));
+  EXPECT_EQ(r.status, UpdateStatus::kSkippedTimeBackwards);
+  EXPECT_NE(r.message.find("before"), std::string::npos);
+  f.snapshot(after);
+  EXPECT_EQ(f.lastTimestampUs(), 100000);
+  EXPECT_EQ(before.p_static, after.p_static);
+  EXPECT_EQ(before.p_free, after.p_free);
+  // The next scan in order is used again.
+  EXPECT_EQ(f.update(scan(150000, m, e, wall)).status, UpdateStatus::kOk);
+  EXPECT_DOUBLE_EQ(f.update(scan(200000, m, e, wall)).dt_s, 0.05);
+}
+
+TEST(DogmFilter, TenSecondGapResetsTheFilterWithAClearMessage) {
+  DogmFilter f(DogmParams::defaults(), 1);
+  const SensorMount m = frontRadar();
+  const EgoState e = ego(0, 0, 0);
+  for (int k = 0; k < 3; ++k) f.update(scan(k * kStepUs, m, e, segment(e, m, 20, -5, 20, 5, .25)));
+  const int c = f.geometry().cellIndex(20.05, 0.05);
+  ASSERT_EQ(f.cells().argmax(c), kS);
+  // 10 s later, a radar looking backwards: the old wall must be gone (unknown), not remembered.
+  const SensorMount back = frontRadar(2, kPi);
+  const UpdateResult r = f.update(scan(2 * kStepUs + 10000000, back, e, {}));
+  EXPECT_EQ(r.status, UpdateStatus::kResetTimeJump);
+  EXPECT_NE(r.message.find("reset"), std::string::npos);
+  EXPECT_NE(r.message.find("10 s"), std::string::npos);
+  EXPECT_EQ(f.cells().argmax(c), kU);
+  EXPECT_FLOAT_EQ(f.cells().p_unknown[c], 1.0f);
+  EXPECT_EQ(argmaxAt(f, -10.0, 0.0), kF);  // the new scan was used after the reset
+  EXPECT_EQ(invariantViolation(f), "");
+}
+
+TEST(DogmFilter, EmptyScanIsAValidUpdateFreeSpaceAndPredictionStillRun) {
+  DogmParams p = DogmParams::defaults();
+  DogmFilter f(p, 1);
+  const SensorMount m = frontRadar();
+  const EgoState e = ego(0, 0, 0);
+  for (int k = 0; k < 3; ++k) f.update(scan(k * kStepUs, m, e, segment(e, m, 20, -5, 20, 5, .25)));
+  const int wall = f.geometry().cellIndex(20.05, 0.05);
+  const double ps = f.cells().p_static[wall], pu = f.cells().p_unknown[wall],
+               pf = f.cells().p_free[wall], pd = f.cells().p_dynamic[wall];
+  // An empty scan 50 ms later from a backward radar: the front is only predicted (eq. 17).
+  const SensorMount back = frontRadar(2, kPi);
+  const UpdateResult r = f.update(scan(3 * kStepUs, back, e, {}));
+  EXPECT_EQ(r.status, UpdateStatus::kEmptyScan);
+  EXPECT_DOUBLE_EQ(r.dt_s, 0.05);
+  // eq. 17 over half a reference step: each decay as a power of dt / dt_ref
+  const double ks = std::pow(1.0 - p.prediction.static_to_unknown, 0.05 / 0.1);
+  const double kf = std::pow(1.0 - p.prediction.free_to_unknown, 0.05 / 0.1);
+  const double kd = std::pow(1.0 - p.prediction.dynamic_to_unknown, 0.05 / 0.1);
+  EXPECT_NEAR(f.cells().p_static[wall], ps * ks, 1e-6);
+  EXPECT_NEAR(f.cells().p_unknown[wall], pu + ps * (1 - ks) + pf * (1 - kf) + pd * (1 - kd), 1e-6);
+  // Behind the ego, never seen before: free with P_free = 1 (no detection), floored states.
+  const int c = f.geometry().cellIndex(-10.05, 0.05);
+  const double mp = p.time.min_state_probability;
+  EXPECT_NEAR(f.cells().p_free[c], 1.0 / (1.0 + 3 * mp), 1e-6);
+  EXPECT_NEAR(f.cells().p_unknown[c], mp / (1.0 + 3 * mp), 1e-6);
+  EXPECT_EQ(argmaxAt(f, -35.0, 0.0), kU);  // beyond the implicit free range (30 m)
+  EXPECT_EQ(invariantViolation(f), "");
+}
+
+TEST(DogmFilter, HugeScanIsDecimatedDeterministicallyWithBoundedWork) {
+  DogmFilter f(DogmParams::defaults(), 1);
+  const SensorMount m = frontRadar();
+  const EgoState e = ego(0, 0, 0);
+  std::vector<Detection> d;
+  d.reserve(200000);
+  Rng rng(5);
+  for (int i = 0; i < 200000; ++i) {
+    const double r = rng.uniform(5.0, 45.0), a = rng.uniform(-1.2, 1.2);
+    d.push_back(detect(e, m, r * std::cos(a), r * std::sin(a), 0.0, rng.uniform(-3, 3)));
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const UpdateResult r = f.update(scan(0, m, e, d));
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(r.detections_used, DogmParams::defaults().time.max_detections);
+  EXPECT_EQ(r.detections_decimated, 200000u - r.detections_used);
+  EXPECT_LT(s, 10.0);
+  EXPECT_EQ(invariantViolation(f), "");
+  std::cout << "200k-detection scan: " << s * 1e3 << " ms, " << r.measured_cells
+            << " measured cells, " << r.num_particles << " particles\n";
+}
+
+TEST(DogmFilter, InvalidSensorOrEgoIsSkippedNotACrash) {
+  DogmFilter f(DogmParams::defaults(), 1);
+  SensorMount m = frontRadar();
+  m.fov_half_rad = 0.0;
+  const UpdateResult r = f.update(scan(0, m, ego(0, 0, 0), {}));
+  EXPECT_EQ(r.status, UpdateStatus::kSkippedInvalid);
+  EXPECT_NE(r.message.find("fov_half_rad"), std::string::npos);
+  const UpdateResult r2 = f.update(scan(0, frontRadar(), ego(std::nan(""), 0, 0), {}));
+  EXPECT_EQ(r2.status, UpdateStatus::kSkippedInvalid);
+  EXPECT_FALSE(f.initialized());
+}
+
+// Three radars at their own rates, the ego driving and turning, a car and a wall: invariants hold
+// after every single update, and the same seed gives the same state bit for bit.
+void runMultiSensor(DogmFilter& f, bool check) {
+  SensorMount front = frontRadar(1, 0.0), left = frontRadar(2, 1.0), right = frontRadar(3, -1.0);
+  front.x_m = 3.5;
+  left.x_m = right.x_m = 3.0;
+  left.y_m = 0.8;
+  right.y_m = -0.8;
+  struct Src {
+    SensorMount m;
+    std::int64_t period_us, next_us;
+  } src[3] = {{front, 50000, 0}, {left, 74000, 10000}, {right, 66000, 20000}};
+  for (int n = 0; n < 90; ++n) {
+    int s = 0;
+    for (int k = 1; k < 3; ++k) {
+      if (src[k].next_us < src[s].next_us) s = k;
+    }
+    const std::int64_t t = src[s].next_us;
+    src[s].next_us += src[s].period_us;
+    const double ts = t * 1e-6;
+    const EgoState e = ego(5.0 * ts, 0.5 * ts * ts, 0.3 * ts);
+    const SensorMount& m = src[s].m;
+    auto d = segment(e, m, 40.0, -20.0, 40.0, 20.0, 0.3);
+    append(d, segment(e, m, -10.0, 15.0, 60.0, 15.0, 0.3));
+    const double cy = -8.0 + 6.0 * ts;
+    append(d, segment(e, m, 20.0, cy - 2.0, 20.0, cy + 2.0, 0.25, 0.0, 6.0));
+    const UpdateResult r = f.update(scan(t, m, e, d));
+    EXPECT_EQ(r.status, UpdateStatus::kOk) << r.message;
+    if (check) {
+      ASSERT_EQ(invariantViolation(f), "") << "after update " << n;
+    }
+  }
+}
+
+TEST(DogmFilter, InvariantsHoldAfterEveryUpdateWithSensorsAtDifferentRates) {
+  DogmFilter f(DogmParams::defaults(), 11);
+  runMultiSensor(f, true);
+  EXPECT_GT(f.numParticles(), 0u);
+  // The car's side (world x = 20, centred at y = -8 + 6 t) is dynamic.
+  const double cy = -8.0 + 6.0 * f.lastTimestampUs() * 1e-6;
+  int dyn = 0, n = 0;
+  for (double y = cy - 1.8; y <= cy + 1.8; y += 0.2, ++n) dyn += argmaxAt(f, 20.05, y) == kD;
+  EXPECT_GE(dyn, n / 2) << "car centre y " << cy;
+}
+
+TEST(DogmFilter, SameSeedGivesIdenticalResultDifferentSeedDifferentParticles) {
+  DogmFilter a(DogmParams::defaults(), 99), b(DogmParams::defaults(), 99),
+      c(DogmParams::defaults(), 100);
+  runMultiSensor(a, false);
+  runMultiSensor(b, false);
+  runMultiSensor(c, false);
+  GridSnapshot sa, sb;
+  a.snapshot(sa);
+  b.snapshot(sb);
+  EXPECT_EQ(sa.p_dynamic, sb.p_dynamic);
+  EXPECT_EQ(sa.p_static, sb.p_static);
+  EXPECT_EQ(sa.mean_vx, sb.mean_vx);
+  EXPECT_EQ(a.particles().x_m, b.particles().x_m);
+  EXPECT_EQ(a.particles().weight, b.particles().weight);
+  EXPECT_NE(a.particles().x_m, c.particles().x_m);
+  // reset() returns to the constructed state: the same run again gives the same result.
+  a.reset();
+  runMultiSensor(a, false);
+  EXPECT_EQ(a.particles().vx_mps, b.particles().vx_mps);
+}
+
+TEST(DogmFilter, SnapshotCarriesGeometryStateAndVelocityStatistics) {
+  DogmFilter f(DogmParams::defaults(), 1);
+  const SensorMount m = frontRadar(4);
+  const EgoState e = ego(3.0, -2.0, 0.0);
+  for (int k = 0; k < 4; ++k) {
+    const double x = 15.0 + 5.0 * k * kStepUs * 1e-6;
+    f.update(scan(k * kStepUs, m, e, segment(e, m, x, -1.0, x, 1.0, 0.2, 5.0, 0.0)));
+  }
+  GridSnapshot s;
+  f.snapshot(s);
+  EXPECT_EQ(s.width, 500);
+  EXPECT_EQ(s.height, 500);
+  EXPECT_DOUBLE_EQ(s.resolution_m, 0.2);
+  EXPECT_DOUBLE_EQ(s.origin_x_m, 3.0 - 50.0);
+  EXPECT_DOUBLE_EQ(s.origin_y_m, -2.0 - 50.0);
+  EXPECT_EQ(s.timestamp_us, 3 * kStepUs);
+  EXPECT_EQ(s.sensor_id, 4);
+  EXPECT_EQ(s.p_dynamic.size(), 250000u);
+  EXPECT_EQ(s.num_particles, f.numParticles());
+  ASSERT_FALSE(s.vel_cells.empty());
+  double mvx = 0.0;
+  for (float v : s.mean_vx) mvx += v;
+  EXPECT_NEAR(mvx / s.mean_vx.size(), 5.0, 1.5);
+  EXPECT_EQ(s.var_vx.size(), s.vel_cells.size());
+  for (float v : s.var_vy) EXPECT_GE(v, 0.0f);
+}
 }  // namespace
 }  // namespace rdogm::dogm

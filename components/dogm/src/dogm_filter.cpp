@@ -176,6 +176,11 @@ void DogmFilter::predict(double dt_s, const EgoState& ego) {
   // The grid follows the ego vehicle; particles leaving it are dropped.
   int dcol = 0, drow = 0;
   followEgo(ego, dcol, drow);
+  // The shift swaps the cell buffers: take the pointers again.
+  pu = cells_.p_unknown.data();
+  pf = cells_.p_free.data();
+  ps = cells_.p_static.data();
+  pd = cells_.p_dynamic.data();
   for (std::size_t k = 0; k < n; ++k) {
     particles_.cell[k] = geom_.cellIndex(particles_.x_m[k], particles_.y_m[k]);
   }
