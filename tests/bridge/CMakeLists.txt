@@ -22,3 +22,11 @@ if(TARGET rdogm_sim AND TARGET dogm_sim)
     TIMEOUT 600)
   add_dependencies(test_bridge_sim dogm_sim)
 endif()
+
+if(TARGET dogm_bridge AND TARGET dogm_sim)
+  rdogm_add_gtest(test_bridge_loopback
+    SOURCES bridge_loopback_test.cpp
+    LIBS rdogm_radarscenes rdogm_convert rdogm_dds rdogm_msgs
+    ENV RDOGM_TEST_DOMAIN=20 TIMEOUT 180 LABELS dds)
+  add_dependencies(test_bridge_loopback dogm_bridge dogm_sim)
+endif()

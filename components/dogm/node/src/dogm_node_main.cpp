@@ -1,0 +1,204 @@
+// dogm_node: the DOGM component. RadarScan in (rt/radar/scan); after every update the grid
+// (rt/dogm/grid), and at a configurable rate the ROS 2 occupancy view (rt/dogm/occupancy).
+// Thin node: it reads parameters, converts messages with rdogm_convert and calls the core.
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "nav_msgs/msg/OccupancyGridPubSubTypes.h"
+#include "rdogm/convert/convert.hpp"
+#include "rdogm/dds/endpoint.hpp"
+#include "rdogm/dds/shutdown.hpp"
+#include "rdogm/dds/topics.hpp"
+#include "rdogm/dogm/dogm_filter.hpp"
+#include "rdogm/dogm/params.hpp"
+#include "rdogm_msgs/msg/DynamicGridPubSubTypes.h"
+#include "rdogm_msgs/msg/RadarScanPubSubTypes.h"
+
+#ifndef RDOGM_CONFIG_DIR
+#define RDOGM_CONFIG_DIR "config"
+#endif
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+int fail(const std::string& message) {
+  std::fprintf(stderr, "dogm_node: %s\n", message.c_str());
+  return 2;
+}
+
+/// Counters of one log period and of the whole run.
+struct Stats {
+  std::uint64_t scans = 0, grids = 0, invalid_msgs = 0, skipped_backwards = 0, resets = 0,
+                rejected_detections = 0, decimated_detections = 0;
+  std::vector<double> cycle_ms;
+};
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"dogm_node: radar-centric dynamic occupancy grid map over Fast DDS"};
+  std::string config = std::string(RDOGM_CONFIG_DIR) + "/dogm.yaml";
+  std::string mode, profiles;
+  std::optional<int> domain;
+  double occupancy_rate_hz = 2.0;
+  double log_period_s = 1.0;
+  std::uint64_t seed = 1;
+  app.add_option("--config", config, "DOGM parameters (YAML)");
+  app.add_option("--mode", mode, "override the config's mode")
+      ->check(CLI::IsMember({"radar_centric", "hsbof_rs"}));
+  app.add_option("--domain", domain, "DDS domain id (default: ROS_DOMAIN_ID, else 0)");
+  app.add_option("--profiles", profiles, "Fast DDS XML profiles file");
+  app.add_option("--occupancy-rate", occupancy_rate_hz,
+                 "rate of rt/dogm/occupancy in Hz (0: after every update)")
+      ->check(CLI::Range(0.0, 1000.0));
+  app.add_option("--log-period", log_period_s, "seconds between status lines")
+      ->check(CLI::Range(0.1, 3600.0));
+  app.add_option("--seed", seed, "random seed of the particle filter");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    return fail(e.what());
+  }
+
+  rdogm::dogm::DogmParams params;
+  try {
+    params = rdogm::dogm::DogmParams::fromYamlFile(config);
+    if (!mode.empty()) {
+      params.applyMode(mode == "hsbof_rs" ? rdogm::dogm::Mode::kHsbofRs
+                                          : rdogm::dogm::Mode::kRadarCentric);
+    }
+    params.validate();
+  } catch (const std::exception& e) {
+    return fail(e.what());
+  }
+
+  rdogm::dds::installShutdownHandlers();
+  try {
+    rdogm::dds::ParticipantOptions popts;
+    popts.domain_id = rdogm::dds::resolveDomainId(domain);
+    popts.name = "dogm_node";
+    popts.profiles_file = profiles;
+    rdogm::dds::Participant participant(popts);
+    namespace topics = rdogm::dds::topics;
+    // Polled, not a listener: the main thread takes a scan only when it is ready for it, so a
+    // slow cycle slows the bridge (bounded KEEP_ALL) instead of losing scans.
+    rdogm::dds::Reader<rdogm_msgs::msg::RadarScanPubSubType> scan_reader(
+        participant, topics::kRadarScan, topics::radarScanLosslessQos());
+    rdogm::dds::Writer<rdogm_msgs::msg::DynamicGridPubSubType> grid_writer(
+        participant, topics::kGrid, topics::gridWriterQos());
+    rdogm::dds::Writer<nav_msgs::msg::OccupancyGridPubSubType> occupancy_writer(
+        participant, topics::kOccupancy, topics::occupancyQos());
+
+    rdogm::dogm::DogmFilter filter(params, seed);
+    std::fprintf(stderr, "dogm_node: mode %s, grid %d x %d at %.2f m, domain %d\n",
+                 rdogm::dogm::modeName(params.mode), params.gridCells(), params.gridCells(),
+                 params.grid.resolution_m, popts.domain_id);
+
+    rdogm_msgs::msg::RadarScan scan_msg;
+    rdogm::RadarScanData scan;
+    rdogm::GridSnapshot snapshot;
+    rdogm_msgs::msg::DynamicGrid grid_msg;
+    nav_msgs::msg::OccupancyGrid occupancy_msg;
+    Stats period, total;
+    auto next_log = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                       std::chrono::duration<double>(log_period_s));
+    auto next_occupancy = Clock::now();
+    const auto occupancy_period = std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double>(occupancy_rate_hz > 0 ? 1.0 / occupancy_rate_hz : 0.0));
+    bool occupancy_pending = false;
+
+    while (!rdogm::dds::shutdownRequested()) {
+      if (scan_reader.takeWait(scan_msg, std::chrono::milliseconds(50))) {
+        const std::string problem = rdogm::convert::fromMsg(scan_msg, scan);
+        if (!problem.empty()) {
+          ++period.invalid_msgs;
+          ++total.invalid_msgs;
+          if (period.invalid_msgs == 1) {  // once per log period
+            std::fprintf(stderr, "dogm_node: scan refused (sensor %u): %s\n",
+                         scan_msg.sensor_id(), problem.c_str());
+          }
+        } else {
+          const auto t0 = Clock::now();
+          const rdogm::dogm::UpdateResult r = filter.update(scan);
+          const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+          ++period.scans;
+          period.rejected_detections += r.detections_rejected;
+          period.decimated_detections += r.detections_decimated;
+          if (r.status == rdogm::dogm::UpdateStatus::kSkippedTimeBackwards ||
+              r.status == rdogm::dogm::UpdateStatus::kSkippedInvalid) {
+            ++period.skipped_backwards;
+            if (period.skipped_backwards == 1) {  // once per log period
+              std::fprintf(stderr, "dogm_node: scan skipped: %s\n", r.message.c_str());
+            }
+          } else {
+            if (r.status == rdogm::dogm::UpdateStatus::kResetTimeJump) {
+              ++period.resets;
+              std::fprintf(stderr, "dogm_node: %s\n", r.message.c_str());
+            }
+            period.cycle_ms.push_back(ms);
+            filter.snapshot(snapshot);
+            rdogm::convert::toMsg(snapshot, grid_msg);
+            // A bounded KEEP_ALL writer blocks while a lossless reader is behind: wait for it.
+            while (!grid_writer.write(grid_msg) && !rdogm::dds::shutdownRequested()) {
+            }
+            ++period.grids;
+            occupancy_pending = true;
+          }
+        }
+      }
+      const auto now = Clock::now();
+      if (occupancy_pending && now >= next_occupancy) {
+        rdogm::convert::toOccupancyGrid(snapshot, occupancy_msg);
+        occupancy_writer.write(occupancy_msg);
+        occupancy_pending = false;
+        next_occupancy = now + occupancy_period;
+      }
+      if (now >= next_log) {
+        std::fprintf(stderr,
+                     "dogm_node: %.1f scans/s, cycle median %.2f ms, particles %zu, grids %llu, "
+                     "skipped %llu, resets %llu, refused msgs %llu, non-finite detections %llu, "
+                     "decimated %llu\n",
+                     static_cast<double>(period.scans) / log_period_s, median(period.cycle_ms),
+                     filter.numParticles(), static_cast<unsigned long long>(period.grids),
+                     static_cast<unsigned long long>(period.skipped_backwards),
+                     static_cast<unsigned long long>(period.resets),
+                     static_cast<unsigned long long>(period.invalid_msgs),
+                     static_cast<unsigned long long>(period.rejected_detections),
+                     static_cast<unsigned long long>(period.decimated_detections));
+        total.scans += period.scans;
+        total.grids += period.grids;
+        period = Stats{};
+        next_log = now + std::chrono::duration_cast<Clock::duration>(
+                             std::chrono::duration<double>(log_period_s));
+      }
+    }
+    if (occupancy_pending) {
+      rdogm::convert::toOccupancyGrid(snapshot, occupancy_msg);
+      occupancy_writer.write(occupancy_msg);
+    }
+    grid_writer.waitForAcknowledgments(std::chrono::seconds(5));
+    total.scans += period.scans;
+    total.grids += period.grids;
+    std::fprintf(stderr, "dogm_node: stopped: %llu scans, %llu grids\n",
+                 static_cast<unsigned long long>(total.scans),
+                 static_cast<unsigned long long>(total.grids));
+    return 0;
+  } catch (const std::exception& e) {
+    return fail(e.what());
+  }
+}
