@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/process.hpp"
 #include "../dds/dds_test_util.hpp"
 #include "rdogm/convert/convert.hpp"
 #include "rdogm/dds/endpoint.hpp"
@@ -22,26 +23,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path makeTempDir() {
-  std::string tmpl = (fs::temp_directory_path() / "rdogm_bridge_XXXXXX").string();
-  return fs::path(mkdtemp(tmpl.data()));
-}
-
-pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    if (!freopen(log.c_str(), "w", stderr)) _exit(126);
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
 TEST(BridgeLoopback, EveryScanOfASimulatedSequenceArrivesInOrderAndIntact) {
-  const fs::path dir = makeTempDir();
+  const fs::path dir = rdogm::test::makeTempDir("rdogm_bridge");
   const std::string bin = RDOGM_BIN_DIR;
   ASSERT_EQ(std::system((bin + "/dogm_sim --scenario crossing_vehicle --sensors paper --duration 4 "
                                 "--out " + (dir / "ds").string() + " 2>/dev/null")
@@ -63,7 +46,7 @@ TEST(BridgeLoopback, EveryScanOfASimulatedSequenceArrivesInOrderAndIntact) {
   rdogm::dds::Reader<rdogm_msgs::msg::RadarScanPubSubType> scans(
       participant, rdogm::dds::topics::kRadarScan, rdogm::dds::topics::radarScanLosslessQos());
 
-  const pid_t pid = spawn({bin + "/dogm_bridge", "--dataset", (dir / "ds").string(), "--sequence",
+  const pid_t pid = rdogm::test::spawnProcess({bin + "/dogm_bridge", "--dataset", (dir / "ds").string(), "--sequence",
                            "sequence_1", "--rate", "0", "--domain", std::to_string(domain)},
                           dir / "bridge.log");
   ASSERT_GT(pid, 0);
@@ -74,10 +57,8 @@ TEST(BridgeLoopback, EveryScanOfASimulatedSequenceArrivesInOrderAndIntact) {
     ASSERT_EQ(rdogm::convert::fromMsg(msg, s), "");
     got.push_back(s);
   }
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 0) << "dogm_bridge failed, see " << (dir / "bridge.log");
+  EXPECT_EQ(rdogm::test::waitProcess(pid, std::chrono::seconds(60)), 0)
+      << "dogm_bridge failed: " << rdogm::test::readFile(dir / "bridge.log");
 
   ASSERT_EQ(got.size(), expected.size()) << "scans lost";
   for (std::size_t i = 0; i < got.size(); ++i) {
@@ -96,15 +77,12 @@ TEST(BridgeLoopback, EveryScanOfASimulatedSequenceArrivesInOrderAndIntact) {
 }
 
 TEST(BridgeLoopback, MissingDatasetIsOneLineAndExitCodeTwo) {
-  const fs::path dir = makeTempDir();
-  const pid_t pid = spawn({std::string(RDOGM_BIN_DIR) + "/dogm_bridge", "--dataset",
+  const fs::path dir = rdogm::test::makeTempDir("rdogm_bridge");
+  const pid_t pid = rdogm::test::spawnProcess({std::string(RDOGM_BIN_DIR) + "/dogm_bridge", "--dataset",
                            (dir / "nope").string(), "--sequence", "sequence_1", "--domain",
                            std::to_string(rdogm::test::testDomain())},
                           dir / "err.log");
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_EQ(rdogm::test::waitProcess(pid, std::chrono::seconds(30)), 2);
   std::ifstream in(dir / "err.log");
   std::string line, extra;
   std::getline(in, line);

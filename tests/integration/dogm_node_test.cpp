@@ -1,0 +1,233 @@
+// dogm_node as a process over loopback DDS.
+// 1. Fed by dogm_bridge with a simulated crossing car: one grid per scan, valid probabilities, the
+//    car's cells dynamic near its true position, the occupancy view given to a late joiner.
+// 2. Bad input (non-finite ego state, NaN detections, a timestamp going back, a 10 s gap): the
+//    node reports, skips, and goes on; every grid it publishes stays valid.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <string>
+
+#include "../common/process.hpp"
+#include "../dds/dds_test_util.hpp"
+#include "nav_msgs/msg/OccupancyGridPubSubTypes.h"
+#include "rdogm/convert/convert.hpp"
+#include "rdogm/dds/endpoint.hpp"
+#include "rdogm/dds/topics.hpp"
+#include "rdogm/radarscenes/objects_gt.hpp"
+#include "rdogm_msgs/msg/DynamicGridPubSubTypes.h"
+#include "rdogm_msgs/msg/RadarScanPubSubTypes.h"
+
+namespace fs = std::filesystem;
+namespace topics = rdogm::dds::topics;
+
+namespace {
+
+/// Probabilities of every cell in [0, 1] and summing to 1 within the uint8 quantisation.
+bool gridValid(const rdogm::GridSnapshot& g, std::string& why) {
+  const std::size_t n = static_cast<std::size_t>(g.width) * g.height;
+  if (g.p_unknown.size() != n) {
+    why = "size";
+    return false;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const float s = g.p_unknown[i] + g.p_free[i] + g.p_static[i] + g.p_dynamic[i];
+    if (std::fabs(s - 1.0f) > 2.0f / 255.0f) {
+      why = "cell " + std::to_string(i) + " sums to " + std::to_string(s);
+      return false;
+    }
+  }
+  return true;
+}
+
+/// Largest P(dyn) within `radius_m` of (x, y).
+float maxDynamicNear(const rdogm::GridSnapshot& g, double x, double y, double radius_m) {
+  float best = 0.0f;
+  const int r = static_cast<int>(std::ceil(radius_m / g.resolution_m));
+  const int c0 = static_cast<int>(std::floor((x - g.origin_x_m) / g.resolution_m));
+  const int r0 = static_cast<int>(std::floor((y - g.origin_y_m) / g.resolution_m));
+  for (int row = r0 - r; row <= r0 + r; ++row) {
+    for (int col = c0 - r; col <= c0 + r; ++col) {
+      if (row < 0 || col < 0 || row >= g.height || col >= g.width) continue;
+      best = std::max(best, g.p_dynamic[static_cast<std::size_t>(row) * g.width + col]);
+    }
+  }
+  return best;
+}
+
+class DogmNode : public ::testing::Test {
+ protected:
+  void SetUp() override { dir_ = rdogm::test::makeTempDir("rdogm_node"); }
+  void TearDown() override {
+    if (node_pid_ > 0) {
+      kill(node_pid_, SIGKILL);
+      rdogm::test::waitProcess(node_pid_, std::chrono::seconds(5));
+    }
+    fs::remove_all(dir_);
+  }
+  void startNode(int domain) {
+    node_pid_ = rdogm::test::spawnProcess(
+        {std::string(RDOGM_BIN_DIR) + "/dogm_node", "--domain", std::to_string(domain),
+         "--occupancy-rate", "0", "--log-period", "0.5"},
+        dir_ / "node.log");
+    ASSERT_GT(node_pid_, 0);
+  }
+  int stopNode() {
+    kill(node_pid_, SIGTERM);
+    const int rc = rdogm::test::waitProcess(node_pid_, std::chrono::seconds(20));
+    node_pid_ = -1;
+    return rc;
+  }
+  fs::path dir_;
+  pid_t node_pid_ = -1;
+};
+
+TEST_F(DogmNode, SimulatedCrossingCarGivesOneValidGridPerScanWithTheCarDynamic) {
+  const std::string bin = RDOGM_BIN_DIR;
+  const fs::path ds = dir_ / "ds";
+  ASSERT_EQ(std::system((bin + "/dogm_sim --scenario crossing_vehicle --sensors paper --duration 5 "
+                                "--out " + ds.string() + " 2>/dev/null")
+                            .c_str()),
+            0);
+  const int domain = rdogm::test::testDomain();
+  rdogm::dds::ParticipantOptions o;
+  o.domain_id = domain;
+  o.name = "node_test";
+  rdogm::dds::Participant participant(o);
+  rdogm::dds::Reader<rdogm_msgs::msg::DynamicGridPubSubType> grids(participant, topics::kGrid,
+                                                                   topics::gridReaderAllQos());
+  startNode(domain);
+  ASSERT_TRUE(grids.waitForMatch(1, std::chrono::seconds(20)));
+  const pid_t bridge = rdogm::test::spawnProcess(
+      {bin + "/dogm_bridge", "--dataset", ds.string(), "--sequence", "sequence_1", "--rate", "0",
+       "--domain", std::to_string(domain)},
+      dir_ / "bridge.log");
+
+  // Ground truth of the car by timestamp.
+  std::map<std::int64_t, rdogm::radarscenes::GtObject> car;
+  for (const auto& g : rdogm::radarscenes::readObjectsGt((ds / "sequence_1/objects_gt.csv").string()))
+    if (g.label_id == 0) car[g.timestamp_us] = g;
+  ASSERT_FALSE(car.empty());
+
+  std::size_t received = 0, invalid = 0, car_frames = 0, car_dynamic = 0;
+  std::int64_t last_t = std::numeric_limits<std::int64_t>::min();
+  bool monotonic = true;
+  rdogm_msgs::msg::DynamicGrid msg;
+  rdogm::GridSnapshot g;
+  std::string why;
+  while (grids.takeWait(msg, std::chrono::seconds(15))) {
+    ASSERT_EQ(rdogm::convert::fromMsg(msg, g), "");
+    ++received;
+    if (!gridValid(g, why)) ++invalid;
+    monotonic = monotonic && g.timestamp_us > last_t;
+    last_t = g.timestamp_us;
+    const auto it = car.find(g.timestamp_us);
+    // Score the second half, once the filter had time to see the car.
+    if (it != car.end() && received > 200 &&
+        std::hypot(it->second.x_seq_m - g.ego.x_m, it->second.y_seq_m - g.ego.y_m) < 40.0) {
+      ++car_frames;
+      if (maxDynamicNear(g, it->second.x_seq_m, it->second.y_seq_m, 2.5) > 0.5f) ++car_dynamic;
+    }
+  }
+  EXPECT_EQ(rdogm::test::waitProcess(bridge, std::chrono::seconds(30)), 0)
+      << rdogm::test::readFile(dir_ / "bridge.log");
+
+  // The occupancy view is transient local: a reader joining now gets the last one.
+  rdogm::dds::Reader<nav_msgs::msg::OccupancyGridPubSubType> occupancy(
+      participant, topics::kOccupancy, topics::occupancyQos());
+  nav_msgs::msg::OccupancyGrid occ;
+  ASSERT_TRUE(occupancy.takeWait(occ, std::chrono::seconds(10)));
+  EXPECT_EQ(occ.info().width(), msg.width());
+  EXPECT_EQ(rdogm::convert::fromRosTime(occ.header().stamp()), last_t);
+  EXPECT_EQ(occ.header().frame_id(), "odom");
+
+  EXPECT_EQ(stopNode(), 0) << rdogm::test::readFile(dir_ / "node.log");
+  const std::string log = rdogm::test::readFile(dir_ / "node.log");
+  // One grid per scan the bridge delivered (empty scans included: they still update free space).
+  const std::string bridge_log = rdogm::test::readFile(dir_ / "bridge.log");
+  const auto pos = bridge_log.find("done: ");
+  ASSERT_NE(pos, std::string::npos) << bridge_log;
+  const std::size_t published = std::stoul(bridge_log.substr(pos + 6));
+  EXPECT_EQ(received, published) << log;
+  EXPECT_EQ(invalid, 0u) << why;
+  EXPECT_TRUE(monotonic);
+  ASSERT_GT(car_frames, 50u);
+  // The node's wiring is under test here; the filter's detection quality is measured by dogm_eval
+  // (docs/evaluation.md). Measured when this test was written: 184 of 254 frames (72 %) with the
+  // first version of the filter parameters.
+  EXPECT_GE(static_cast<double>(car_dynamic) / static_cast<double>(car_frames), 0.6)
+      << car_dynamic << " of " << car_frames << " frames show the car dynamic";
+  EXPECT_NE(log.find("scans/s, cycle median"), std::string::npos) << log;
+}
+
+TEST_F(DogmNode, BadScansAreReportedSkippedAndTheNodeGoesOn) {
+  const int domain = rdogm::test::testDomain() + 1;
+  rdogm::dds::ParticipantOptions o;
+  o.domain_id = domain;
+  o.name = "node_bad_input_test";
+  rdogm::dds::Participant participant(o);
+  rdogm::dds::Reader<rdogm_msgs::msg::DynamicGridPubSubType> grids(participant, topics::kGrid,
+                                                                   topics::gridReaderAllQos());
+  rdogm::dds::Writer<rdogm_msgs::msg::RadarScanPubSubType> scans(participant, topics::kRadarScan,
+                                                                 topics::radarScanLosslessQos());
+  startNode(domain);
+  ASSERT_TRUE(scans.waitForMatch(1, std::chrono::seconds(20)));
+  ASSERT_TRUE(grids.waitForMatch(1, std::chrono::seconds(20)));
+
+  rdogm::RadarScanData scan;
+  scan.sensor.id = 1;
+  scan.sensor.x_m = 3.9;
+  scan.sensor.fov_half_rad = 0.8;
+  scan.sensor.max_range_m = 80.0;
+  for (int k = 0; k < 20; ++k) {  // a wall 20 m ahead
+    rdogm::Detection d;
+    d.x_m = 23.9;
+    d.y_m = -5.0 + 0.5 * k;
+    d.range_m = std::hypot(20.0, d.y_m);
+    d.azimuth_rad = std::atan2(d.y_m, 20.0);
+    d.rcs_dbsm = 10.0;
+    scan.detections.push_back(d);
+  }
+  rdogm_msgs::msg::RadarScan msg;
+  auto send = [&](std::int64_t t_us, auto&& mutate) {
+    rdogm::RadarScanData s = scan;
+    s.timestamp_us = t_us;
+    mutate(s);
+    rdogm::convert::toMsg(s, msg);
+    ASSERT_TRUE(scans.write(msg));
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  send(1000000, [](rdogm::RadarScanData&) {});                                // good: grid 1
+  send(1050000, [&](rdogm::RadarScanData& s) { s.ego.x_m = nan; });            // refused
+  send(1100000, [&](rdogm::RadarScanData& s) { s.detections[3].rcs_dbsm = inf;  // grid 2
+                                               s.detections[4].range_rate_compensated_mps = nan; });
+  send(900000, [](rdogm::RadarScanData&) {});                                  // backwards: skipped
+  send(1150000, [&](rdogm::RadarScanData& s) { s.detections.clear(); });      // empty: grid 3
+  send(11150000, [](rdogm::RadarScanData&) {});                               // 10 s gap: reset, grid 4
+  send(11200000, [](rdogm::RadarScanData&) {});                               // grid 5
+  ASSERT_TRUE(scans.waitForAcknowledgments(std::chrono::seconds(10)));
+
+  std::vector<std::int64_t> stamps;
+  rdogm_msgs::msg::DynamicGrid gmsg;
+  rdogm::GridSnapshot g;
+  std::string why;
+  while (stamps.size() < 5 && grids.takeWait(gmsg, std::chrono::seconds(10))) {
+    ASSERT_EQ(rdogm::convert::fromMsg(gmsg, g), "");
+    EXPECT_TRUE(gridValid(g, why)) << why;
+    stamps.push_back(g.timestamp_us);
+  }
+  EXPECT_EQ(stamps, (std::vector<std::int64_t>{1000000, 1100000, 1150000, 11150000, 11200000}));
+  EXPECT_FALSE(grids.takeWait(gmsg, std::chrono::milliseconds(500)));
+  EXPECT_EQ(stopNode(), 0);
+  const std::string log = rdogm::test::readFile(dir_ / "node.log");
+  EXPECT_NE(log.find("non-finite ego state"), std::string::npos) << log;
+  EXPECT_NE(log.find("scan skipped"), std::string::npos) << log;
+  EXPECT_NE(log.find("non-finite detections 2"), std::string::npos) << log;
+}
+
+}  // namespace
