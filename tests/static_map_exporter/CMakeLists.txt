@@ -1,0 +1,6 @@
+# Static map exporter: core tests (no DDS), the crash-safety test, and loopback DDS tests that run
+# the real static_map_exporter binary (domains 30-39).
+rdogm_add_gtest(test_static_map_builder SOURCES static_map_builder_test.cpp
+                LIBS rdogm_static_map_core yaml-cpp TIMEOUT 300)
+rdogm_add_gtest(test_static_map_kill_during_save SOURCES kill_during_save_test.cpp
+                LIBS rdogm_static_map_core TIMEOUT 300)
