@@ -37,10 +37,12 @@ dynablox:
   t_static_cycles: 4      # T_static, paper value ("e.g., 4 cycles")
   t_free_cycles: 4        # T_free: required earlier high-confidence free cycles
   free_confidence: 0.8    # P(free) that counts as high-confidence free space
+  birth_max_speed_mps: 2.0  # speed bound of particles born in converted cells (slow objects: pedestrians)
 
 particles:
   max_particles: 200000              # hard cap of the pool (births beyond it are refused and counted)
-  birth_per_cell: 16                 # particles created in each newly dynamic cell
+  birth_per_cell: 8                  # particles created in each newly dynamic cell (keeps the pool near the paper's < 10k)
+  birth_max_distance_m: 0.5          # births only in cells within this distance of their detection
   max_per_cell: 32                   # resampling keeps at most this many per cell
   min_cell_dynamic: 0.05             # cells with P(dyn) below this lose their particles
   max_speed_mps: 30.0                # bound of sampled and predicted velocities [29]

@@ -77,7 +77,11 @@ State4 CellStateModel::cellVector(MeasClass cls, double d_m, double p_moving,
 }
 
 void CellStateModel::compute(MeasurementGrid& meas, const DetectionSet& dets, const CellGrid& grid,
-                             double vr_std_mps) const {
+                             double vr_std_mps) {
+  det_p_moving_.resize(dets.size());
+  for (std::size_t i = 0; i < dets.size(); ++i) {
+    det_p_moving_[i] = static_cast<float>(pMoving(dets.vr_mps[i], vr_std_mps));
+  }
   const std::size_t n = meas.size();
   for (std::size_t k = 0; k < n; ++k) {
     const int c = meas.cell[k];
@@ -85,7 +89,7 @@ void CellStateModel::compute(MeasurementGrid& meas, const DetectionSet& dets, co
     double p_moving = 0.0;
     double rcs_n = 1.0;  // cells without an associated detection are not weighted
     if (det >= 0) {
-      p_moving = pMoving(dets.vr_mps[det], vr_std_mps);
+      p_moving = det_p_moving_[det];
       if (p_.rcs_weighting) rcs_n = dets.rcs_norm[det];
     }
     const State4 prior = {grid.p_unknown[c], grid.p_free[c], grid.p_static[c], grid.p_dynamic[c]};
@@ -101,21 +105,22 @@ void CellStateModel::compute(MeasurementGrid& meas, const DetectionSet& dets, co
 State4 combine(const State4& p, const State4& m, double min_p) {
   // Conjunctive combination of evidence on single states; U is the whole frame (ignorance).
   State4 o;
-  o[kF] = p[kF] * m[kF] + p[kF] * m[kU] + p[kU] * m[kF];
-  o[kS] = p[kS] * m[kS] + p[kS] * m[kU] + p[kU] * m[kS];
-  o[kD] = p[kD] * m[kD] + p[kD] * m[kU] + p[kU] * m[kD];
+  o[kF] = p[kF] * (m[kF] + m[kU]) + p[kU] * m[kF];
+  o[kS] = p[kS] * (m[kS] + m[kU]) + p[kU] * m[kS];
+  o[kD] = p[kD] * (m[kD] + m[kU]) + p[kU] * m[kD];
   o[kU] = p[kU] * m[kU];
   // Conflict (e.g. a free cell measured occupied) becomes unknown (Yager's rule) instead of being
   // renormalised away: a cell that changes its state passes through "unknown" instead of the old
   // state absorbing the new evidence.
-  const double conflict = std::max(0.0, 1.0 - (o[kU] + o[kF] + o[kS] + o[kD]));
-  o[kU] += conflict;
+  const double conflict = 1.0 - (o[kU] + o[kF] + o[kS] + o[kD]);
+  if (conflict > 0.0) o[kU] += conflict;
   double s2 = 0.0;
   for (int k = 0; k < 4; ++k) {
-    o[k] = std::max(o[k], min_p);
+    o[k] = o[k] < min_p ? min_p : o[k];
     s2 += o[k];
   }
-  for (int k = 0; k < 4; ++k) o[k] /= s2;
+  const double inv = 1.0 / s2;
+  for (int k = 0; k < 4; ++k) o[k] *= inv;
   return o;
 }
 

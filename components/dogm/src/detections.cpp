@@ -48,6 +48,7 @@ void DetectionIndex::build(const DetectionSet& dets, double x0_m, double y0_m, d
   x0_ = x0_m;
   y0_ = y0_m;
   bucket_ = bucket_m;
+  inv_bucket_ = 1.0 / bucket_m;
   nb_ = std::max(1, static_cast<int>(std::ceil(extent_m / bucket_m)));
   const std::size_t nbuckets = static_cast<std::size_t>(nb_) * nb_;
   start_.assign(nbuckets + 1, 0);

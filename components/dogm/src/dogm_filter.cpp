@@ -1,6 +1,7 @@
 #include "rdogm/dogm/dogm_filter.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 
@@ -33,6 +34,14 @@ double wrapPi(double a) {
 }
 
 bool finite(double v) { return std::isfinite(v); }
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point& t) {
+  const Clock::time_point now = Clock::now();
+  const double ms = std::chrono::duration<double, std::milli>(now - t).count();
+  t = now;
+  return ms;
+}
 
 // Returns an empty string when the mounting can be used, else the problem.
 std::string checkMount(const SensorMount& m) {
@@ -68,6 +77,8 @@ DogmFilter::DogmFilter(const DogmParams& params, std::uint64_t seed)
   cells_.resize(n, n);
   particles_.resetIndex(n * n);
   touched_.assign(static_cast<std::size_t>(n) * n, 0);
+  meas_.reserve(static_cast<std::size_t>(n) * n);
+  converted_flag_.assign(static_cast<std::size_t>(n) * n, 0);
   reset();
 }
 
@@ -120,17 +131,17 @@ void DogmFilter::predict(double dt_s, const EgoState& ego) {
   const int nc = geom_.numCells();
   const auto& pp = p_.particles;
   // Eq. 17 in cells without particles: no velocity information, P(v != 0) = P(v = 0) = 0.
-  const Matrix4 m0 = prediction_.transition(dt_s, 0.0, 0.0);
+  const OccupancyPrediction::Decay decay = prediction_.decay(dt_s);
+  const Matrix4 m0 = prediction_.transition(decay, 0.0, 0.0);
   const float uf = static_cast<float>(m0[kU][kF]), us = static_cast<float>(m0[kU][kS]),
               ud = static_cast<float>(m0[kU][kD]);
-  const std::vector<std::uint32_t>& cs = particles_.cellStart();
   float* pu = cells_.p_unknown.data();
   float* pf = cells_.p_free.data();
   float* ps = cells_.p_static.data();
   float* pd = cells_.p_dynamic.data();
   if (dt_s > 0.0) {
     for (int c = 0; c < nc; ++c) {
-      if (cs[c] != cs[c + 1]) continue;
+      if (particles_.cellCount(c) != 0) continue;
       const float f = pf[c], s = ps[c], d = pd[c];
       pu[c] += uf * f + us * s + ud * d;
       pf[c] = f - uf * f;
@@ -147,8 +158,8 @@ void DogmFilter::predict(double dt_s, const EgoState& ego) {
     const std::size_t e = particles_.cellEnd(c);
     double vx = 0.0, vy = 0.0;
     particles_.cellMeanVelocity(c, vx, vy);
-    const double pm = correction_.pMoving(std::hypot(vx, vy));
-    const Matrix4 m = prediction_.transition(dt_s, pm, 1.0 - pm);
+    const double pm = correction_.pMoving(fastHypot(vx, vy));
+    const Matrix4 m = prediction_.transition(decay, pm, 1.0 - pm);
     const State4 x = {pu[c], pf[c], ps[c], pd[c]};
     const State4 y = OccupancyPrediction::apply(m, x);
     double wsum = 0.0;
@@ -262,7 +273,7 @@ void DogmFilter::prepareDetections(const RadarScanData& scan, const SensorPose& 
     double xw = 0.0, yw = 0.0;
     vehicleToWorld(scan.ego, d.x_m, d.y_m, xw, yw);
     const double rx = xw - pose.x_m, ry = yw - pose.y_m;
-    const double range = std::hypot(rx, ry);
+    const double range = fastHypot(rx, ry);
     const double az = wrapPi(std::atan2(ry, rx) - pose.yaw_rad);
     dets_.push(xw, yw, static_cast<float>(range), static_cast<float>(az),
                static_cast<float>(d.range_rate_compensated_mps), static_cast<float>(d.rcs_dbsm));
@@ -293,7 +304,7 @@ void DogmFilter::updateParticleWeights(const SensorPose& pose, double /*vr_std_m
         const int j = det_index_.nearest(particles_.x_m[k], particles_.y_m[k], search, d_p);
         if (j < 0) continue;
         const double lx = particles_.x_m[k] - pose.x_m, ly = particles_.y_m[k] - pose.y_m;
-        const double ln = std::hypot(lx, ly);
+        const double ln = fastHypot(lx, ly);
         if (!(ln > 0.0)) continue;
         const double r_p = (particles_.vx_mps[k] * lx + particles_.vy_mps[k] * ly) / ln;
         const double f_r = rangeRatePdf(r_p - dets_.vr_mps[j], pp.range_rate_sigma_mps);
@@ -312,6 +323,7 @@ void DogmFilter::birthParticles(const SensorPose& pose, std::int64_t t_us, Updat
   const std::size_t nb = static_cast<std::size_t>(pp.birth_per_cell);
   for (std::size_t k = 0; k < meas_.size(); ++k) {
     if (meas_.cls[k] != MeasClass::kOccupied) continue;
+    if (meas_.dist_m[k] > pp.birth_max_distance_m) continue;
     const int c = meas_.cell[k];
     if (cells_.argmax(c) != kD) continue;
     const std::uint32_t existing = particles_.cellCount(c);
@@ -331,7 +343,10 @@ void DogmFilter::birthParticles(const SensorPose& pose, std::int64_t t_us, Updat
     }
     const double x0 = geom_.origin_x_m + geom_.colOfIndex(c) * res;
     const double y0 = geom_.origin_y_m + geom_.rowOfIndex(c) * res;
-    const double vmax = pp.max_speed_mps;
+    // Radar-Dynablox finds objects slow enough to stay in a cell for T_static cycles.
+    const double vmax = converted_flag_[c]
+                            ? std::min(pp.max_speed_mps, p_.dynablox.birth_max_speed_mps)
+                            : pp.max_speed_mps;
     for (std::size_t b = 0; b < nb; ++b) {
       const double x = x0 + rng_.uniform() * res;
       const double y = y0 + rng_.uniform() * res;
@@ -339,7 +354,7 @@ void DogmFilter::birthParticles(const SensorPose& pose, std::int64_t t_us, Updat
       if (pp.range_rate_sampling && det >= 0) {
         // Radial component from the nearest detection's range rate, tangential free, |v| <= vmax.
         double lx = x - pose.x_m, ly = y - pose.y_m;
-        const double ln = std::hypot(lx, ly);
+        const double ln = fastHypot(lx, ly);
         if (ln > 0.0) {
           lx /= ln;
           ly /= ln;
@@ -367,6 +382,8 @@ void DogmFilter::birthParticles(const SensorPose& pose, std::int64_t t_us, Updat
 
 UpdateResult DogmFilter::update(const RadarScanData& scan) {
   UpdateResult r;
+  const Clock::time_point t_start = Clock::now();
+  Clock::time_point t_step = t_start;
   const EgoState& ego = scan.ego;
   if (!finite(ego.x_m) || !finite(ego.y_m) || !finite(ego.yaw_rad)) {
     r.status = UpdateStatus::kSkippedInvalid;
@@ -411,6 +428,7 @@ UpdateResult DogmFilter::update(const RadarScanData& scan) {
 
   // 5) prediction to the scan time (eq. 17, particle motion), grid following the ego.
   predict(dt_s, ego);
+  r.time.predict_ms = msSince(t_step);
 
   // Measurements in the world frame (eqs. 1, 4, 10-11).
   const SensorPose pose = sensorWorldPose(ego, scan.sensor);
@@ -426,6 +444,7 @@ UpdateResult DogmFilter::update(const RadarScanData& scan) {
     ray_ism_.compute(geom_, pose, scan.sensor, dets_, meas_);
   }
   r.measured_cells = meas_.size();
+  r.time.ism_ms = msSince(t_step);
   // 2) cell states (eqs. 5-12)
   state_model_.compute(meas_, dets_, cells_, scan.sensor.range_rate_std_mps);
   prev_argmax_dyn_.resize(meas_.size());
@@ -435,14 +454,20 @@ UpdateResult DogmFilter::update(const RadarScanData& scan) {
   // 3) measurement grid correction (eq. 14), Bayesian update, false static detection
   if (p_.correction.enabled) r.corrected_cells = correction_.apply(meas_, particles_);
   updateGrid(meas_, cells_, p_.time.min_state_probability);
-  if (p_.dynablox.enabled) r.false_static_cells = dynablox_.apply(meas_, cells_);
+  converted_.clear();
+  if (p_.dynablox.enabled) r.false_static_cells = dynablox_.apply(meas_, cells_, &converted_);
+  for (const std::int32_t c : converted_) converted_flag_[c] = 1;
+  r.time.state_ms = msSince(t_step);
   // 4) particle weights (eq. 16), births in newly dynamic cells, normalisation and resampling
   updateParticleWeights(pose, scan.sensor.range_rate_std_mps);
   birthParticles(pose, t, r);
+  for (const std::int32_t c : converted_) converted_flag_[c] = 0;
   particles_.sortByCell();
   particles_.resamplePerCell(cells_.p_dynamic.data(), p_.particles.max_per_cell,
                              p_.particles.min_cell_dynamic, rng_);
 
+  r.time.particles_ms = msSince(t_step);
+  r.time.total_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_start).count();
   last_t_us_ = t;
   last_sensor_id_ = scan.sensor.id;
   last_ego_ = ego;

@@ -14,6 +14,22 @@ double wrapPi(double a) {
   while (a < -kPi) a += 2.0 * kPi;
   return a;
 }
+
+// atan2 with a minimax polynomial, |error| < 1e-5 rad (far below the 0.5 deg sectors).
+double fastAtan2(double y, double x) {
+  const double ax = std::fabs(x), ay = std::fabs(y);
+  const double mx = std::max(ax, ay);
+  if (mx == 0.0) return 0.0;
+  const double z = std::min(ax, ay) / mx;
+  const double z2 = z * z;
+  double a =
+      z * (0.99997726 +
+           z2 * (-0.33262347 +
+                 z2 * (0.19354346 + z2 * (-0.11643287 + z2 * (0.05265332 - z2 * 0.01172120)))));
+  if (ay > ax) a = kPi / 2 - a;
+  if (x < 0.0) a = kPi - a;
+  return y < 0.0 ? -a : a;
+}
 }  // namespace
 
 void RadarFovIsm::compute(const GridGeometry& geom, const SensorPose& pose,
@@ -47,7 +63,7 @@ void RadarFovIsm::compute(const GridGeometry& geom, const SensorPose& pose,
                       std::asin(std::min(1.0, half_diag / std::max(r, half_diag)));
     half_range_[i] = static_cast<float>(hr);
     half_az_[i] = static_cast<float>(ha);
-    max_extent_m = std::max(max_extent_m, std::hypot(hr, r * std::sin(std::min(ha, kPi / 2))));
+    max_extent_m = std::max(max_extent_m, fastHypot(hr, r * std::sin(std::min(ha, kPi / 2))));
     max_det_range_m = std::max(max_det_range_m, r);
     const double az = dets.azimuth_rad[i];
     if (az + ha < -fov || az - ha > fov) continue;
@@ -122,49 +138,138 @@ void RadarFovIsm::compute(const GridGeometry& geom, const SensorPose& pose,
   const int r1 = std::min(geom.height - 1, geom.rowOf(by1 + res));
   if (c0 > c1 || r0 > r1) return;
 
-  const double cy = std::cos(pose.yaw_rad), sy = std::sin(pose.yaw_rad);
+  // Detection side: every cell within `reach` of a detection learns its nearest detection (eq. 5,
+  // gated) and the nearest detection whose uncertainty footprint contains it. Work is
+  // proportional to the detections' neighbourhoods; stamps avoid clearing the buffers.
+  const std::size_t ncells = static_cast<std::size_t>(geom.numCells());
+  if (stamp_.size() != ncells) {
+    stamp_.assign(ncells, 0);
+    near_d_.assign(ncells, inf);
+    near_det_.assign(ncells, -1);
+    occ_d_.assign(ncells, inf);
+    occ_det_.assign(ncells, -1);
+    scan_id_ = 0;
+  }
+  if (++scan_id_ == 0) {
+    std::fill(stamp_.begin(), stamp_.end(), 0u);
+    scan_id_ = 1;
+  }
+  const double cyaw = std::cos(pose.yaw_rad), syaw = std::sin(pose.yaw_rad);
+  const double reach = std::max(gate, max_extent_m);
+  const int reach_cells = static_cast<int>(std::ceil(reach / res)) + 1;
+  const double gate2 = gate * gate;
+  const double reach2 = reach * reach;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double xd = dets.x_m[i], yd = dets.y_m[i];
+    const int dc = geom.colOf(xd), dr = geom.rowOf(yd);
+    const int ca = std::max(0, dc - reach_cells), cb = std::min(geom.width - 1, dc + reach_cells);
+    const int ra = std::max(0, dr - reach_cells), rb = std::min(geom.height - 1, dr + reach_cells);
+    // unit direction of the detection as seen from the sensor (world frame)
+    const double ux = xd - pose.x_m, uy = yd - pose.y_m;
+    const double un = std::max(1e-9, fastHypot(ux, uy));
+    const double dxu = ux / un, dyu = uy / un;
+    const double sin_ha = std::sin(std::min(static_cast<double>(half_az_[i]), kPi / 2));
+    const double r_n = dets.range_m[i], hr = half_range_[i];
+    // this detection's footprint lies within hypot(hr, r_n * sin(ha)) of it
+    const double ext = fastHypot(hr, r_n * sin_ha) + half_diag;
+    const double ext2[1] = {ext * ext};
+    for (int row = ra; row <= rb; ++row) {
+      const double yc = geom.cellCenterY(row);
+      const double ddy = yc - yd;
+      for (int col = ca; col <= cb; ++col) {
+        const double xc = geom.cellCenterX(col);
+        const double ddx = xc - xd;
+        const double d2 = ddx * ddx + ddy * ddy;
+        if (d2 > reach2) continue;
+        const std::size_t c = static_cast<std::size_t>(row) * geom.width + col;
+        if (stamp_[c] != scan_id_) {
+          stamp_[c] = scan_id_;
+          near_d_[c] = inf;
+          near_det_[c] = -1;
+          occ_d_[c] = inf;
+          occ_det_[c] = -1;
+        }
+        const float d = static_cast<float>(std::sqrt(d2));
+        if (d2 <= gate2 && d < near_d_[c]) {
+          near_d_[c] = d;
+          near_det_[c] = static_cast<std::int32_t>(i);
+        }
+        if (d < occ_d_[c] && d2 <= ext2[0]) {
+          // footprint: |r - r_n| <= hr and angular offset <= ha (via cross / dot, no atan2)
+          const double px = xc - pose.x_m, py = yc - pose.y_m;
+          const double rc = std::sqrt(px * px + py * py);
+          if (std::fabs(rc - r_n) > hr) continue;
+          const double dot = px * dxu + py * dyu;
+          const double cross = dxu * py - dyu * px;
+          if (dot <= 0.0 || std::fabs(cross) > rc * sin_ha) continue;
+          occ_d_[c] = d;
+          occ_det_[c] = static_cast<std::int32_t>(i);
+        }
+      }
+    }
+  }
+  (void)index;
+
+  // Cell side: the sector's cells, free before the free range of their sector, else occupied or
+  // (near a detection) unknown; the rest of the shadow carries no evidence.
   const double r_loop2 = r_loop * r_loop, rmin2 = rmin * rmin;
-  const double occ_search = max_extent_m;
+  const bool convex = fov <= kPi / 2;
+  const double e1x = std::cos(pose.yaw_rad - fov), e1y = std::sin(pose.yaw_rad - fov);
+  const double e2x = std::cos(pose.yaw_rad + fov), e2y = std::sin(pose.yaw_rad + fov);
+  const double inv_bin = 1.0 / bin_w_;
   for (int row = r0; row <= r1; ++row) {
     const double yc = geom.cellCenterY(row);
     const double dy = yc - pose.y_m;
-    for (int col = c0; col <= c1; ++col) {
+    const double span2 = r_loop2 - dy * dy;
+    if (span2 < 0.0) continue;
+    // columns whose centre lies within r_loop of the sensor and, for a convex sector, between
+    // its two edge rays (a*dx + b >= 0 per edge): work proportional to the sector's area
+    const double span = std::sqrt(span2);
+    double xlo = -span, xhi = span;
+    if (convex) {
+      const double a[2] = {-e1y, e2y};
+      const double b[2] = {e1x * dy, -e2x * dy};
+      for (int k = 0; k < 2; ++k) {
+        if (a[k] > 1e-12) {
+          xlo = std::max(xlo, -b[k] / a[k]);
+        } else if (a[k] < -1e-12) {
+          xhi = std::min(xhi, -b[k] / a[k]);
+        } else if (b[k] < 0.0) {
+          xhi = xlo - 1.0;
+        }
+      }
+      if (xhi < xlo) continue;
+    }
+    const int cc0 = std::max(c0, geom.colOf(pose.x_m + xlo) - 1);
+    const int cc1 = std::min(c1, geom.colOf(pose.x_m + xhi) + 1);
+    for (int col = cc0; col <= cc1; ++col) {
       const double xc = geom.cellCenterX(col);
       const double dx = xc - pose.x_m;
       const double r2 = dx * dx + dy * dy;
       if (r2 > r_loop2 || r2 < rmin2) continue;
-      const double lx = cy * dx + sy * dy;
-      const double ly = -sy * dx + cy * dy;
-      const double az = std::atan2(ly, lx);
+      const double lx = cyaw * dx + syaw * dy;
+      const double ly = -syaw * dx + cyaw * dy;
+      const double az = fastAtan2(ly, lx);
       if (std::fabs(az) > fov) continue;
       const double r = std::sqrt(r2);
-      const int b = std::min(nb - 1, static_cast<int>((az + fov) / bin_w_));
+      const int b = std::min(nb - 1, static_cast<int>((az + fov) * inv_bin));
       const std::int32_t cell = row * geom.width + col;
+      const bool stamped = stamp_[cell] == scan_id_;
       if (r < free_range_[b]) {
-        double d = 0.0;
-        const int i = index.nearest(xc, yc, gate, d);
-        out.push(cell, MeasClass::kFree, i, static_cast<float>(d));
+        if (stamped && near_det_[cell] >= 0) {
+          out.push(cell, MeasClass::kFree, near_det_[cell], near_d_[cell]);
+        } else {
+          out.push(cell, MeasClass::kFree, -1, inf);
+        }
         continue;
       }
-      // Occupied: inside the uncertainty footprint of a detection (the nearest such one).
-      int best = -1;
-      double best_d = std::numeric_limits<double>::infinity();
-      index.forEachWithin(xc, yc, occ_search, [&](int i, double d) {
-        if (d >= best_d) return;
-        if (std::fabs(r - dets.range_m[i]) > half_range_[i]) return;
-        if (std::fabs(wrapPi(az - dets.azimuth_rad[i])) > half_az_[i]) return;
-        best = i;
-        best_d = d;
-      });
-      if (best >= 0) {
-        out.push(cell, MeasClass::kOccupied, best, static_cast<float>(best_d));
-        continue;
+      if (!stamped) continue;  // shadow far from every detection: no evidence
+      if (occ_det_[cell] >= 0) {
+        out.push(cell, MeasClass::kOccupied, occ_det_[cell], occ_d_[cell]);
+      } else if (near_det_[cell] >= 0) {
+        // Unknown (radar shadow): near a detection it carries P_unk = 1 - f_d < 1.
+        out.push(cell, MeasClass::kUnknown, near_det_[cell], near_d_[cell]);
       }
-      // Unknown (radar shadow / beyond the free range): only near a detection does it carry any
-      // evidence (P_unk = 1 - f_d < 1); farther away it would be a no-op and is skipped.
-      double d = 0.0;
-      const int i = index.nearest(xc, yc, gate, d);
-      if (i >= 0) out.push(cell, MeasClass::kUnknown, i, static_cast<float>(d));
     }
   }
 }

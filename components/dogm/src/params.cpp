@@ -153,6 +153,7 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root) {
     m.get("t_static_cycles", p.dynablox.t_static_cycles);
     m.get("t_free_cycles", p.dynablox.t_free_cycles);
     m.get("free_confidence", p.dynablox.free_confidence);
+    m.get("birth_max_speed_mps", p.dynablox.birth_max_speed_mps);
     m.finish();
   }
   {
@@ -164,6 +165,7 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root) {
     }
     p.particles.max_particles = static_cast<std::uint32_t>(max_particles);
     m.get("birth_per_cell", p.particles.birth_per_cell);
+    m.get("birth_max_distance_m", p.particles.birth_max_distance_m);
     m.get("max_per_cell", p.particles.max_per_cell);
     m.get("min_cell_dynamic", p.particles.min_cell_dynamic);
     m.get("max_speed_mps", p.particles.max_speed_mps);
@@ -249,6 +251,7 @@ void DogmParams::validate() const {
     fail("dynablox.t_free_cycles", "must be in [0, 250]");
   }
   requireRange("dynablox.free_confidence", dynablox.free_confidence, 0.0, 1.0, true);
+  requireRange("dynablox.birth_max_speed_mps", dynablox.birth_max_speed_mps, 0.0, 1000.0, true);
   if (particles.max_particles < 1 || particles.max_particles > 50000000u) {
     fail("particles.max_particles", "must be in [1, 50000000]");
   }
@@ -258,6 +261,7 @@ void DogmParams::validate() const {
   if (particles.max_per_cell < 1 || particles.max_per_cell > 100000) {
     fail("particles.max_per_cell", "must be in [1, 100000]");
   }
+  requireRange("particles.birth_max_distance_m", particles.birth_max_distance_m, 0.0, 100.0);
   requireRange("particles.min_cell_dynamic", particles.min_cell_dynamic, 0.0, 1.0);
   requireRange("particles.max_speed_mps", particles.max_speed_mps, 0.0, 1000.0, true);
   requireRange("particles.range_rate_sigma_mps", particles.range_rate_sigma_mps, 0.0, 100.0, true);

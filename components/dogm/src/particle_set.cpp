@@ -13,7 +13,12 @@ void ParticleSet::clear() {
   weight.clear();
   birth_us.clear();
   cell.clear();
-  std::fill(cell_start_.begin(), cell_start_.end(), 0u);
+  clearCounts();
+}
+
+void ParticleSet::clearCounts() {
+  for (const std::int32_t c : occupied_) count_[c] = 0;
+  occupied_.clear();
 }
 
 void ParticleSet::reserve(std::size_t n) {
@@ -44,7 +49,9 @@ void ParticleSet::resetIndex(int num_cells) {
   weight.clear();
   birth_us.clear();
   cell.clear();
-  cell_start_.assign(static_cast<std::size_t>(num_cells) + 1, 0u);
+  start_.assign(static_cast<std::size_t>(num_cells), 0u);
+  count_.assign(static_cast<std::size_t>(num_cells), 0u);
+  occupied_.clear();
 }
 
 void ParticleSet::swapBuffers() {
@@ -58,23 +65,36 @@ void ParticleSet::swapBuffers() {
 }
 
 void ParticleSet::rebuildIndex() {
-  // `cell` is sorted and non-negative here.
-  std::fill(cell_start_.begin(), cell_start_.end(), 0u);
-  for (const std::int32_t c : cell) ++cell_start_[static_cast<std::size_t>(c) + 1];
-  for (std::size_t b = 1; b < cell_start_.size(); ++b) cell_start_[b] += cell_start_[b - 1];
+  // `cell` is grouped by ascending cell here (output of resamplePerCell).
+  clearCounts();
+  const std::size_t n = size();
+  std::size_t i = 0;
+  while (i < n) {
+    const std::int32_t c = cell[i];
+    std::size_t e = i + 1;
+    while (e < n && cell[e] == c) ++e;
+    occupied_.push_back(c);
+    start_[c] = static_cast<std::uint32_t>(i);
+    count_[c] = static_cast<std::uint32_t>(e - i);
+    i = e;
+  }
 }
 
 void ParticleSet::sortByCell() {
-  const std::size_t nc = cell_start_.size() - 1;
-  std::fill(cell_start_.begin(), cell_start_.end(), 0u);
+  const std::size_t nc = count_.size();
+  clearCounts();
   std::size_t kept = 0;
   for (const std::int32_t c : cell) {
-    if (c >= 0 && static_cast<std::size_t>(c) < nc) {
-      ++cell_start_[static_cast<std::size_t>(c) + 1];
-      ++kept;
-    }
+    if (c < 0 || static_cast<std::size_t>(c) >= nc) continue;
+    if (count_[c]++ == 0) occupied_.push_back(c);
+    ++kept;
   }
-  for (std::size_t b = 1; b <= nc; ++b) cell_start_[b] += cell_start_[b - 1];
+  std::sort(occupied_.begin(), occupied_.end());
+  std::uint32_t off = 0;
+  for (const std::int32_t c : occupied_) {
+    start_[c] = off;  // used as the write cursor below, restored afterwards
+    off += count_[c];
+  }
   bx_.resize(kept);
   by_.resize(kept);
   bvx_.resize(kept);
@@ -86,7 +106,7 @@ void ParticleSet::sortByCell() {
   for (std::size_t i = 0; i < n; ++i) {
     const std::int32_t c = cell[i];
     if (c < 0 || static_cast<std::size_t>(c) >= nc) continue;
-    const std::uint32_t j = cell_start_[c]++;
+    const std::uint32_t j = start_[c]++;
     bx_[j] = x_m[i];
     by_[j] = y_m[i];
     bvx_[j] = vx_mps[i];
@@ -95,13 +115,12 @@ void ParticleSet::sortByCell() {
     bbirth_[j] = birth_us[i];
     bcell_[j] = c;
   }
-  for (std::size_t b = nc; b > 0; --b) cell_start_[b] = cell_start_[b - 1];
-  cell_start_[0] = 0;
+  for (const std::int32_t c : occupied_) start_[c] -= count_[c];
   swapBuffers();
 }
 
 bool ParticleSet::cellMeanVelocity(int c, double& vx, double& vy) const {
-  const std::uint32_t b = cell_start_[c], e = cell_start_[c + 1];
+  const std::uint32_t b = cellBegin(c), e = cellEnd(c);
   if (b == e) return false;
   double sw = 0.0, sx = 0.0, sy = 0.0;
   for (std::uint32_t i = b; i < e; ++i) {
@@ -124,7 +143,7 @@ bool ParticleSet::cellMeanVelocity(int c, double& vx, double& vy) const {
 
 double ParticleSet::cellWeight(int c) const {
   double s = 0.0;
-  for (std::uint32_t i = cell_start_[c]; i < cell_start_[c + 1]; ++i) s += weight[i];
+  for (std::uint32_t i = cellBegin(c); i < cellEnd(c); ++i) s += weight[i];
   return s;
 }
 

@@ -1,4 +1,5 @@
 #include "rdogm/dogm/prediction.hpp"
+#include "rdogm/dogm/probability.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,24 +8,30 @@ namespace rdogm::dogm {
 
 namespace {
 double scaled(double q, double steps) {
-  if (q >= 1.0) return steps > 0.0 ? 1.0 : 0.0;
+  if (q <= 0.0 || steps <= 0.0) return 0.0;
+  if (q >= 1.0) return 1.0;
   return 1.0 - std::pow(1.0 - q, steps);
 }
 }  // namespace
 
-Matrix4 OccupancyPrediction::transition(double dt_s, double p_moving, double p_still) const {
-  const double steps = std::max(0.0, dt_s) / p_.reference_dt_s;
-  const double uf = scaled(p_.free_to_unknown, steps);
-  const double us = scaled(p_.static_to_unknown, steps);
-  const double ud = scaled(p_.dynamic_to_unknown, steps);
-  const double pm = std::min(scaled(std::clamp(p_moving, 0.0, 1.0), steps), 1.0 - us);
-  const double ps = std::min(scaled(std::clamp(p_still, 0.0, 1.0), steps), 1.0 - ud);
+OccupancyPrediction::Decay OccupancyPrediction::decay(double dt_s) const {
+  Decay k;
+  k.steps = std::max(0.0, dt_s) / p_.reference_dt_s;
+  k.uf = scaled(p_.free_to_unknown, k.steps);
+  k.us = scaled(p_.static_to_unknown, k.steps);
+  k.ud = scaled(p_.dynamic_to_unknown, k.steps);
+  return k;
+}
+
+Matrix4 OccupancyPrediction::transition(const Decay& k, double p_moving, double p_still) const {
+  const double pm = std::min(scaled(std::clamp(p_moving, 0.0, 1.0), k.steps), 1.0 - k.us);
+  const double ps = std::min(scaled(std::clamp(p_still, 0.0, 1.0), k.steps), 1.0 - k.ud);
   Matrix4 m{};
   // eq. 17 (columns: from U, F, S, D; rows: to U, F, S, D)
-  m[kU] = {1.0, uf, us, ud};
-  m[kF] = {0.0, 1.0 - uf, 0.0, 0.0};
-  m[kS] = {0.0, 0.0, 1.0 - us - pm, ps};
-  m[kD] = {0.0, 0.0, pm, 1.0 - ud - ps};
+  m[kU] = {1.0, k.uf, k.us, k.ud};
+  m[kF] = {0.0, 1.0 - k.uf, 0.0, 0.0};
+  m[kS] = {0.0, 0.0, 1.0 - k.us - pm, ps};
+  m[kD] = {0.0, 0.0, pm, 1.0 - k.ud - ps};
   return m;
 }
 
@@ -40,11 +47,11 @@ void moveParticle(double dt_s, double pos_noise, double vel_noise, double max_sp
                   double& x, double& y, float& vx, float& vy) {
   if (!(dt_s > 0.0)) return;
   const double sq = std::sqrt(dt_s);
-  x += vx * dt_s + pos_noise * sq * rng.normal();
-  y += vy * dt_s + pos_noise * sq * rng.normal();
-  double nvx = vx + vel_noise * sq * rng.normal();
-  double nvy = vy + vel_noise * sq * rng.normal();
-  const double sp = std::hypot(nvx, nvy);
+  x += vx * dt_s + pos_noise * sq * rng.approxNormal();
+  y += vy * dt_s + pos_noise * sq * rng.approxNormal();
+  double nvx = vx + vel_noise * sq * rng.approxNormal();
+  double nvy = vy + vel_noise * sq * rng.approxNormal();
+  const double sp = fastHypot(nvx, nvy);
   if (sp > max_speed) {
     nvx *= max_speed / sp;
     nvy *= max_speed / sp;

@@ -25,7 +25,7 @@ std::size_t StateCorrection::apply(MeasurementGrid& meas, const ParticleSet& par
     if (meas.m_s[k] <= 0.0f && meas.m_d[k] <= 0.0f) continue;
     double vx = 0.0, vy = 0.0;
     if (!particles.cellMeanVelocity(meas.cell[k], vx, vy)) continue;
-    const double pm = pMoving(std::hypot(vx, vy));
+    const double pm = pMoving(fastHypot(vx, vy));
     double s = meas.m_s[k], d = meas.m_d[k];
     correct(p_.s_l, p_.d_l, pm, 1.0 - pm, s, d);
     meas.m_s[k] = static_cast<float>(s);
@@ -73,13 +73,17 @@ bool FalseStaticDetector::observe(CellGrid& g, int c) const {
   return false;
 }
 
-std::size_t FalseStaticDetector::apply(const MeasurementGrid& meas, CellGrid& grid) const {
-  std::size_t converted = 0;
+std::size_t FalseStaticDetector::apply(const MeasurementGrid& meas, CellGrid& grid,
+                                       std::vector<std::int32_t>* converted) const {
+  std::size_t n = 0;
   for (std::size_t k = 0; k < meas.size(); ++k) {
     if (meas.cls[k] == MeasClass::kUnknown) continue;  // only cells the scan observed
-    if (observe(grid, meas.cell[k])) ++converted;
+    if (observe(grid, meas.cell[k])) {
+      ++n;
+      if (converted) converted->push_back(meas.cell[k]);
+    }
   }
-  return converted;
+  return n;
 }
 
 }  // namespace rdogm::dogm

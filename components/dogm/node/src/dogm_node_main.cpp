@@ -1,5 +1,6 @@
 // dogm_node: the DOGM component. RadarScan in (rt/radar/scan); after every update the grid
-// (rt/dogm/grid), and at a configurable rate the ROS 2 occupancy view (rt/dogm/occupancy).
+// (rt/dogm/grid), the objects (rt/dogm/objects) and their rviz2 markers (rt/dogm/markers), and at
+// a configurable rate the ROS 2 occupancy view (rt/dogm/occupancy).
 // Thin node: it reads parameters, converts messages with rdogm_convert and calls the core.
 #include <CLI/CLI.hpp>
 
@@ -16,8 +17,12 @@
 #include "rdogm/dds/shutdown.hpp"
 #include "rdogm/dds/topics.hpp"
 #include "rdogm/dogm/dogm_filter.hpp"
+#include "rdogm/dogm/object_extractor.hpp"
+#include "rdogm/dogm/object_params.hpp"
 #include "rdogm/dogm/params.hpp"
 #include "rdogm_msgs/msg/DynamicGridPubSubTypes.h"
+#include "rdogm_msgs/msg/DynamicObjectArrayPubSubTypes.h"
+#include "visualization_msgs/msg/MarkerArrayPubSubTypes.h"
 #include "rdogm_msgs/msg/RadarScanPubSubTypes.h"
 
 #ifndef RDOGM_CONFIG_DIR
@@ -35,7 +40,7 @@ int fail(const std::string& message) {
 
 /// Counters of one log period and of the whole run.
 struct Stats {
-  std::uint64_t scans = 0, grids = 0, invalid_msgs = 0, skipped_backwards = 0, resets = 0,
+  std::uint64_t scans = 0, grids = 0, objects = 0, invalid_msgs = 0, skipped_backwards = 0, resets = 0,
                 rejected_detections = 0, decimated_detections = 0;
   std::vector<double> cycle_ms;
 };
@@ -51,12 +56,14 @@ double median(std::vector<double> v) {
 int main(int argc, char** argv) {
   CLI::App app{"dogm_node: radar-centric dynamic occupancy grid map over Fast DDS"};
   std::string config = std::string(RDOGM_CONFIG_DIR) + "/dogm.yaml";
+  std::string objects_config = std::string(RDOGM_CONFIG_DIR) + "/objects.yaml";
   std::string mode, profiles;
   std::optional<int> domain;
   double occupancy_rate_hz = 2.0;
   double log_period_s = 1.0;
   std::uint64_t seed = 1;
   app.add_option("--config", config, "DOGM parameters (YAML)");
+  app.add_option("--objects-config", objects_config, "object extraction parameters (YAML)");
   app.add_option("--mode", mode, "override the config's mode")
       ->check(CLI::IsMember({"radar_centric", "hsbof_rs"}));
   app.add_option("--domain", domain, "DDS domain id (default: ROS_DOMAIN_ID, else 0)");
@@ -76,7 +83,9 @@ int main(int argc, char** argv) {
   }
 
   rdogm::dogm::DogmParams params;
+  rdogm::dogm::ObjectParams object_params;
   try {
+    object_params = rdogm::dogm::ObjectParams::fromYamlFile(objects_config);
     params = rdogm::dogm::DogmParams::fromYamlFile(config);
     if (!mode.empty()) {
       params.applyMode(mode == "hsbof_rs" ? rdogm::dogm::Mode::kHsbofRs
@@ -103,8 +112,13 @@ int main(int argc, char** argv) {
         participant, topics::kGrid, topics::gridWriterQos());
     rdogm::dds::Writer<nav_msgs::msg::OccupancyGridPubSubType> occupancy_writer(
         participant, topics::kOccupancy, topics::occupancyQos());
+    rdogm::dds::Writer<rdogm_msgs::msg::DynamicObjectArrayPubSubType> objects_writer(
+        participant, topics::kObjects, topics::objectsLosslessQos());
+    rdogm::dds::Writer<visualization_msgs::msg::MarkerArrayPubSubType> markers_writer(
+        participant, topics::kMarkers, topics::markersQos());
 
     rdogm::dogm::DogmFilter filter(params, seed);
+    rdogm::dogm::ObjectExtractor extractor(object_params);
     std::fprintf(stderr, "dogm_node: mode %s, grid %d x %d at %.2f m, domain %d\n",
                  rdogm::dogm::modeName(params.mode), params.gridCells(), params.gridCells(),
                  params.grid.resolution_m, popts.domain_id);
@@ -114,6 +128,8 @@ int main(int argc, char** argv) {
     rdogm::GridSnapshot snapshot;
     rdogm_msgs::msg::DynamicGrid grid_msg;
     nav_msgs::msg::OccupancyGrid occupancy_msg;
+    rdogm_msgs::msg::DynamicObjectArray objects_msg;
+    visualization_msgs::msg::MarkerArray markers_msg;
     Stats period, total;
     auto next_log = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                        std::chrono::duration<double>(log_period_s));
@@ -122,44 +138,58 @@ int main(int argc, char** argv) {
         std::chrono::duration<double>(occupancy_rate_hz > 0 ? 1.0 / occupancy_rate_hz : 0.0));
     bool occupancy_pending = false;
 
+    // One scan: convert, update, publish the grid (or count why it was not used).
+    auto processScan = [&]() {
+      const std::string problem = rdogm::convert::fromMsg(scan_msg, scan);
+      if (!problem.empty()) {
+        ++period.invalid_msgs;
+        ++total.invalid_msgs;
+        if (period.invalid_msgs == 1) {  // once per log period
+          std::fprintf(stderr, "dogm_node: scan refused (sensor %u): %s\n", scan_msg.sensor_id(),
+                       problem.c_str());
+        }
+        return;
+      }
+      const auto t0 = Clock::now();
+      const rdogm::dogm::UpdateResult r = filter.update(scan);
+      ++period.scans;
+      period.rejected_detections += r.detections_rejected;
+      period.decimated_detections += r.detections_decimated;
+      if (r.status == rdogm::dogm::UpdateStatus::kSkippedTimeBackwards ||
+          r.status == rdogm::dogm::UpdateStatus::kSkippedInvalid) {
+        ++period.skipped_backwards;
+        if (period.skipped_backwards == 1) {  // once per log period
+          std::fprintf(stderr, "dogm_node: scan skipped: %s\n", r.message.c_str());
+        }
+        return;
+      }
+      if (r.status == rdogm::dogm::UpdateStatus::kResetTimeJump) {
+        ++period.resets;
+        extractor.reset();
+        std::fprintf(stderr, "dogm_node: %s\n", r.message.c_str());
+      }
+      const auto& objects = extractor.extract(filter, scan.timestamp_us);
+      period.cycle_ms.push_back(
+          std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+      filter.snapshot(snapshot);
+      rdogm::convert::toMsg(snapshot, grid_msg);
+      // A bounded KEEP_ALL writer blocks while a lossless reader is behind: wait for it.
+      while (!grid_writer.write(grid_msg) && grid_writer.matchedReaders() > 0) {
+      }
+      // Objects after the grid of the same time, so a consumer holding the grid can pair them.
+      rdogm::convert::toMsg(objects, scan.timestamp_us, objects_msg);
+      while (!objects_writer.write(objects_msg) && objects_writer.matchedReaders() > 0) {
+      }
+      rdogm::convert::toMarkers(objects, scan.timestamp_us, markers_msg);
+      markers_writer.write(markers_msg);
+      ++period.grids;
+      period.objects += objects.size();
+      occupancy_pending = true;
+    };
+
     while (!rdogm::dds::shutdownRequested()) {
       if (scan_reader.takeWait(scan_msg, std::chrono::milliseconds(50))) {
-        const std::string problem = rdogm::convert::fromMsg(scan_msg, scan);
-        if (!problem.empty()) {
-          ++period.invalid_msgs;
-          ++total.invalid_msgs;
-          if (period.invalid_msgs == 1) {  // once per log period
-            std::fprintf(stderr, "dogm_node: scan refused (sensor %u): %s\n",
-                         scan_msg.sensor_id(), problem.c_str());
-          }
-        } else {
-          const auto t0 = Clock::now();
-          const rdogm::dogm::UpdateResult r = filter.update(scan);
-          const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-          ++period.scans;
-          period.rejected_detections += r.detections_rejected;
-          period.decimated_detections += r.detections_decimated;
-          if (r.status == rdogm::dogm::UpdateStatus::kSkippedTimeBackwards ||
-              r.status == rdogm::dogm::UpdateStatus::kSkippedInvalid) {
-            ++period.skipped_backwards;
-            if (period.skipped_backwards == 1) {  // once per log period
-              std::fprintf(stderr, "dogm_node: scan skipped: %s\n", r.message.c_str());
-            }
-          } else {
-            if (r.status == rdogm::dogm::UpdateStatus::kResetTimeJump) {
-              ++period.resets;
-              std::fprintf(stderr, "dogm_node: %s\n", r.message.c_str());
-            }
-            period.cycle_ms.push_back(ms);
-            filter.snapshot(snapshot);
-            rdogm::convert::toMsg(snapshot, grid_msg);
-            // A bounded KEEP_ALL writer blocks while a lossless reader is behind: wait for it.
-            while (!grid_writer.write(grid_msg) && !rdogm::dds::shutdownRequested()) {
-            }
-            ++period.grids;
-            occupancy_pending = true;
-          }
-        }
+        processScan();
       }
       const auto now = Clock::now();
       if (occupancy_pending && now >= next_occupancy) {
@@ -170,11 +200,14 @@ int main(int argc, char** argv) {
       }
       if (now >= next_log) {
         std::fprintf(stderr,
-                     "dogm_node: %.1f scans/s, cycle median %.2f ms, particles %zu, grids %llu, "
+                     "dogm_node: %.1f scans/s, cycle median %.2f ms, particles %zu, objects %.1f, "
+                     "grids %llu, "
                      "skipped %llu, resets %llu, refused msgs %llu, non-finite detections %llu, "
                      "decimated %llu\n",
                      static_cast<double>(period.scans) / log_period_s, median(period.cycle_ms),
-                     filter.numParticles(), static_cast<unsigned long long>(period.grids),
+                     filter.numParticles(),
+                     period.grids ? static_cast<double>(period.objects) / period.grids : 0.0,
+                     static_cast<unsigned long long>(period.grids),
                      static_cast<unsigned long long>(period.skipped_backwards),
                      static_cast<unsigned long long>(period.resets),
                      static_cast<unsigned long long>(period.invalid_msgs),
@@ -187,11 +220,17 @@ int main(int argc, char** argv) {
                              std::chrono::duration<double>(log_period_s));
       }
     }
+    // Stopping: the scans already received are still processed (the bridge counts them as
+    // delivered), then the last occupancy view is published.
+    while (scan_reader.take(scan_msg)) {
+      processScan();
+    }
     if (occupancy_pending) {
       rdogm::convert::toOccupancyGrid(snapshot, occupancy_msg);
       occupancy_writer.write(occupancy_msg);
     }
     grid_writer.waitForAcknowledgments(std::chrono::seconds(5));
+    objects_writer.waitForAcknowledgments(std::chrono::seconds(5));
     total.scans += period.scans;
     total.grids += period.grids;
     std::fprintf(stderr, "dogm_node: stopped: %llu scans, %llu grids\n",

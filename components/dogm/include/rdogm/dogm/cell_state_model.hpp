@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cstddef>
+#include <vector>
 
 #include "rdogm/dogm/cell_grid.hpp"
 #include "rdogm/dogm/detections.hpp"
@@ -52,12 +53,13 @@ class CellStateModel {
 
   /// Eqs. 5-12 for every cell of the measurement grid (masses written into meas.m_*).
   void compute(MeasurementGrid& meas, const DetectionSet& dets, const CellGrid& grid,
-               double vr_std_mps) const;
+               double vr_std_mps);
 
   const StateParams& params() const { return p_; }
 
  private:
   StateParams p_;
+  std::vector<float> det_p_moving_;  // P(v_r != 0) per detection of the scan
 };
 
 /// Conjunctive combination of [U, F, S, D] vectors (U = ignorance), conflict to U (Yager), then

@@ -53,7 +53,7 @@ class DetectionIndex {
   int bucketX(double x) const;
   int bucketY(double y) const;
   const DetectionSet* dets_ = nullptr;
-  double x0_ = 0.0, y0_ = 0.0, bucket_ = 1.0;
+  double x0_ = 0.0, y0_ = 0.0, bucket_ = 1.0, inv_bucket_ = 1.0;
   int nb_ = 0;
   std::vector<std::uint32_t> start_;  ///< nb_*nb_ + 1 prefix sums
   std::vector<std::uint32_t> order_;  ///< detection indices sorted by bucket
@@ -69,12 +69,12 @@ inline void vehicleToWorld(const EgoState& ego, double xv, double yv, double& xw
 }
 
 inline int DetectionIndex::bucketX(double x) const {
-  int b = static_cast<int>(std::floor((x - x0_) / bucket_));
-  return b < 0 ? 0 : (b >= nb_ ? nb_ - 1 : b);
+  const double t = (x - x0_) * inv_bucket_;  // clamped first, so truncation equals floor
+  return t <= 0.0 ? 0 : (t >= nb_ ? nb_ - 1 : static_cast<int>(t));
 }
 inline int DetectionIndex::bucketY(double y) const {
-  int b = static_cast<int>(std::floor((y - y0_) / bucket_));
-  return b < 0 ? 0 : (b >= nb_ ? nb_ - 1 : b);
+  const double t = (y - y0_) * inv_bucket_;
+  return t <= 0.0 ? 0 : (t >= nb_ ? nb_ - 1 : static_cast<int>(t));
 }
 
 template <typename Fn>

@@ -29,6 +29,15 @@ enum class UpdateStatus {
 };
 const char* statusName(UpdateStatus s);
 
+/// Wall time of the steps of one update, milliseconds.
+struct StepTimes {
+  double predict_ms = 0.0;    ///< eq. 17, particle motion, grid shift, re-bucketing
+  double ism_ms = 0.0;        ///< detections to world, RCS, inverse sensor model (eqs. 1-4, 10-11)
+  double state_ms = 0.0;      ///< eqs. 5-12, correction eq. 14, update, Dynablox
+  double particles_ms = 0.0;  ///< eq. 16, births, normalisation and resampling
+  double total_ms = 0.0;
+};
+
 struct UpdateResult {
   UpdateStatus status = UpdateStatus::kOk;
   std::string message;  ///< empty when kOk
@@ -42,6 +51,7 @@ struct UpdateResult {
   std::size_t particles_born = 0;
   std::size_t births_refused = 0;  ///< particles not created because of max_particles
   std::size_t num_particles = 0;   ///< after the update
+  StepTimes time;
 };
 
 class DogmFilter {
@@ -106,6 +116,8 @@ class DogmFilter {
   std::vector<std::uint8_t> touched_;
   std::vector<std::uint8_t> prev_argmax_dyn_;
   std::vector<std::uint32_t> decim_idx_;
+  std::vector<std::int32_t> converted_;  ///< cells turned dynamic by Dynablox this scan
+  std::vector<std::uint8_t> converted_flag_;
 };
 
 }  // namespace rdogm::dogm

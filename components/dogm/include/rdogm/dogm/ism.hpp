@@ -37,6 +37,12 @@ class RadarFovIsm {
   std::vector<std::uint8_t> covered_;
   std::vector<int> left_, right_;
   std::vector<float> half_range_, half_az_;  // per detection footprint
+  // per-cell results of the detection side, valid where stamp_ == scan_id_
+  std::vector<std::uint32_t> stamp_;
+  std::vector<float> near_d_, occ_d_;
+  std::vector<std::int32_t> near_det_, occ_det_;
+  std::uint32_t scan_id_ = 0;
+  std::vector<float> lo_table_, hi_table_;  // sparse tables of detection ranges per sector
 };
 
 /// Bresenham ray casting [26]: for every detection, the cells on the straight line from the sensor

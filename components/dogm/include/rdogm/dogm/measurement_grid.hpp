@@ -10,7 +10,8 @@ namespace rdogm::dogm {
 
 enum class MeasClass : std::uint8_t { kUnknown = 0, kFree = 1, kOccupied = 2 };
 
-/// Sparse structure of arrays: one entry per measured cell, each cell at most once.
+/// Sparse structure of arrays: one entry per measured cell, each cell at most once. The arrays are
+/// sized once to their capacity (the grid's cell count); entries [0, size()) are valid.
 struct MeasurementGrid {
   std::vector<std::int32_t> cell;  ///< grid cell index
   std::vector<MeasClass> cls;      ///< C_unk / C_free / C_occ
@@ -19,37 +20,35 @@ struct MeasurementGrid {
   // Measurement masses after eqs. 6-12 (and 14): [unknown, free, static, dynamic], sum 1.
   std::vector<float> m_u, m_f, m_s, m_d;
 
-  std::size_t size() const { return cell.size(); }
-  void clear() {
-    cell.clear();
-    cls.clear();
-    det.clear();
-    dist_m.clear();
-    m_u.clear();
-    m_f.clear();
-    m_s.clear();
-    m_d.clear();
-  }
+  std::size_t size() const { return size_; }
+  std::size_t capacity() const { return cell.size(); }
+  void clear() { size_ = 0; }
   void reserve(std::size_t n) {
-    cell.reserve(n);
-    cls.reserve(n);
-    det.reserve(n);
-    dist_m.reserve(n);
-    m_u.reserve(n);
-    m_f.reserve(n);
-    m_s.reserve(n);
-    m_d.reserve(n);
+    if (n <= cell.size()) return;
+    cell.resize(n);
+    cls.resize(n);
+    det.resize(n);
+    dist_m.resize(n);
+    m_u.resize(n);
+    m_f.resize(n);
+    m_s.resize(n);
+    m_d.resize(n);
   }
   void push(std::int32_t c, MeasClass k, std::int32_t d, float dist) {
-    cell.push_back(c);
-    cls.push_back(k);
-    det.push_back(d);
-    dist_m.push_back(dist);
-    m_u.push_back(1.0f);
-    m_f.push_back(0.0f);
-    m_s.push_back(0.0f);
-    m_d.push_back(0.0f);
+    if (size_ == cell.size()) reserve(size_ < 1024 ? 1024 : 2 * size_);
+    const std::size_t i = size_++;
+    cell[i] = c;
+    cls[i] = k;
+    det[i] = d;
+    dist_m[i] = dist;
+    m_u[i] = 1.0f;
+    m_f[i] = 0.0f;
+    m_s[i] = 0.0f;
+    m_d[i] = 0.0f;
   }
+
+ private:
+  std::size_t size_ = 0;
 };
 
 }  // namespace rdogm::dogm

@@ -57,22 +57,24 @@ struct CorrectionParams {
 };
 
 struct DynabloxParams {
-  bool enabled = true;           ///< false static detection (Radar-Dynablox)
-  int t_static_cycles = 4;       ///< T_static
-  int t_free_cycles = 4;         ///< T_free
-  double free_confidence = 0.8;  ///< P(free) that counts as high-confidence free space
+  bool enabled = true;               ///< false static detection (Radar-Dynablox)
+  int t_static_cycles = 4;           ///< T_static
+  int t_free_cycles = 4;             ///< T_free
+  double free_confidence = 0.8;      ///< P(free) that counts as high-confidence free space
+  double birth_max_speed_mps = 2.0;  ///< speed bound of particles born in converted cells
 };
 
 struct ParticleParams {
-  std::uint32_t max_particles = 200000;        ///< hard cap of the particle pool
-  int birth_per_cell = 16;                     ///< particles created per newly dynamic cell
-  int max_per_cell = 32;                       ///< resampling keeps at most this many per cell
-  double min_cell_dynamic = 0.05;              ///< cells with less P(dyn) lose their particles
-  double max_speed_mps = 30.0;                 ///< bound of sampled velocities [29]
-  bool range_rate_sampling = true;             ///< radial velocity from the nearest range rate
-  double range_rate_sigma_mps = 0.5;           ///< f_r of eq. 16 and radial birth spread
-  double epsilon = 0.01;                       ///< eq. 16
-  double weight_gate_m = 3.0;                  ///< eq. 16 applies when a detection is this close
+  std::uint32_t max_particles = 200000;  ///< hard cap of the particle pool
+  int birth_per_cell = 8;                ///< particles created per newly dynamic cell
+  double birth_max_distance_m = 0.5;     ///< only cells this close to their detection get births
+  int max_per_cell = 32;                 ///< resampling keeps at most this many per cell
+  double min_cell_dynamic = 0.05;        ///< cells with less P(dyn) lose their particles
+  double max_speed_mps = 30.0;           ///< bound of sampled velocities [29]
+  bool range_rate_sampling = true;       ///< radial velocity from the nearest range rate
+  double range_rate_sigma_mps = 0.5;     ///< f_r of eq. 16 and radial birth spread
+  double epsilon = 0.01;                 ///< eq. 16
+  double weight_gate_m = 3.0;            ///< eq. 16 applies when a detection is this close
   double position_noise_m_per_sqrt_s = 0.1;    ///< prediction process noise
   double velocity_noise_mps_per_sqrt_s = 1.0;  ///< prediction process noise
 };

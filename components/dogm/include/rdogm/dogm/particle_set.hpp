@@ -24,13 +24,13 @@ class ParticleSet {
   void push(double x, double y, float vx, float vy, float w, std::int64_t birth, std::int32_t c);
 
   /// Particles of cell c are [cellBegin(c), cellEnd(c)) — valid after sortByCell() or
-  /// resamplePerCell(), until particles are added or moved.
-  std::uint32_t cellBegin(int c) const { return cell_start_[c]; }
-  std::uint32_t cellEnd(int c) const { return cell_start_[c + 1]; }
-  std::uint32_t cellCount(int c) const { return cell_start_[c + 1] - cell_start_[c]; }
-  int numCells() const { return static_cast<int>(cell_start_.size()) - 1; }
-  /// Prefix sums, numCells() + 1 entries.
-  const std::vector<std::uint32_t>& cellStart() const { return cell_start_; }
+  /// resamplePerCell(), until particles are added or moved. Empty cells give an empty range.
+  std::uint32_t cellBegin(int c) const { return start_[c]; }
+  std::uint32_t cellEnd(int c) const { return start_[c] + count_[c]; }
+  std::uint32_t cellCount(int c) const { return count_[c]; }
+  int numCells() const { return static_cast<int>(count_.size()); }
+  /// The cells holding particles, ascending; the particles are stored in this order.
+  const std::vector<std::int32_t>& occupiedCells() const { return occupied_; }
 
   /// Empties the set and sizes the cell index.
   void resetIndex(int num_cells);
@@ -49,7 +49,11 @@ class ParticleSet {
  private:
   void rebuildIndex();
   void swapBuffers();
-  std::vector<std::uint32_t> cell_start_;
+  void clearCounts();
+  // Sparse index: start_/count_ are dense but only the entries of occupied_ are ever non-zero, so
+  // sorting costs O(particles + occupied cells log occupied cells), not O(grid cells).
+  std::vector<std::uint32_t> start_, count_;
+  std::vector<std::int32_t> occupied_;
   // back buffers for sorting / resampling
   std::vector<double> bx_, by_;
   std::vector<float> bvx_, bvy_, bw_;

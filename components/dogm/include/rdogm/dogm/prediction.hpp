@@ -19,7 +19,16 @@ class OccupancyPrediction {
   /// every transition probability q becomes 1 - (1 - q)^(dt / reference_dt_s), so two half steps
   /// equal one full step for the decay terms. P(v != 0) and P(v = 0) are limited to the part of
   /// their column that does not go to unknown, which keeps every column summing to 1.
-  Matrix4 transition(double dt_s, double p_moving, double p_still) const;
+  Matrix4 transition(double dt_s, double p_moving, double p_still) const {
+    return transition(decay(dt_s), p_moving, p_still);
+  }
+  /// The dt-dependent parts of eq. 17, computed once per step.
+  struct Decay {
+    double steps = 0.0;                   ///< dt / reference_dt
+    double uf = 0.0, us = 0.0, ud = 0.0;  ///< free / static / dynamic -> unknown over dt
+  };
+  Decay decay(double dt_s) const;
+  Matrix4 transition(const Decay& k, double p_moving, double p_still) const;
   static State4 apply(const Matrix4& m, const State4& x);
 
  private:

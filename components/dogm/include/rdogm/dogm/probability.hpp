@@ -40,3 +40,10 @@ inline double particleWeightEq16(double f_d, double f_r, double epsilon, double 
 }
 
 }  // namespace rdogm::dogm
+
+namespace rdogm::dogm {
+
+/// sqrt(x^2 + y^2) without std::hypot's overflow handling (all values here are metres or m/s).
+inline double fastHypot(double x, double y) { return std::sqrt(x * x + y * y); }
+
+}  // namespace rdogm::dogm

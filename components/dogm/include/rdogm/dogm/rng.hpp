@@ -28,6 +28,15 @@ class Rng {
   /// Uniform in [0, 1).
   double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+  /// Zero mean, unit variance, bell-shaped (Irwin-Hall sum of four uniforms, |x| <= 3.46):
+  /// cheap process noise for the particle prediction.
+  double approxNormal() {
+    const std::uint64_t r = next();
+    constexpr double k = 1.0 / 65536.0;
+    const double s = static_cast<double>(r & 0xffff) + static_cast<double>((r >> 16) & 0xffff) +
+                     static_cast<double>((r >> 32) & 0xffff) + static_cast<double>(r >> 48);
+    return (s * k - 2.0) * 1.7320508075688772;
+  }
   /// Standard normal (Marsaglia polar method).
   double normal() {
     if (has_spare_) {

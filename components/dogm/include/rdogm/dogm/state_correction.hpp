@@ -3,6 +3,8 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <vector>
 
 #include "rdogm/dogm/cell_grid.hpp"
 #include "rdogm/dogm/measurement_grid.hpp"
@@ -37,8 +39,10 @@ class FalseStaticDetector {
   /// One observed cycle of cell c after the grid update. Returns true when the cell's static
   /// probability was turned into dynamic probability.
   bool observe(CellGrid& grid, int c) const;
-  /// observe() for every cell of the measurement grid; returns the number of converted cells.
-  std::size_t apply(const MeasurementGrid& meas, CellGrid& grid) const;
+  /// observe() for every cell of the measurement grid; returns the number of converted cells and
+  /// appends them to `converted` when given.
+  std::size_t apply(const MeasurementGrid& meas, CellGrid& grid,
+                    std::vector<std::int32_t>* converted = nullptr) const;
 
  private:
   DynabloxParams p_;

@@ -1,0 +1,98 @@
+// Objects from the dynamic grid (paper IV-A): HDBSCAN* over the particles of the dynamic cells
+// (argmax of the four states = dynamic), one object per cluster, frame-to-frame association for
+// stable ids and a meaningful age. Pure core: no middleware. World frame, SI units.
+#pragma once
+
+#include <cstdint>
+#include <tuple>
+#include <vector>
+
+#include "rdogm/cluster/hdbscan.hpp"
+#include "rdogm/common/types.hpp"
+#include "rdogm/dogm/cell_grid.hpp"
+#include "rdogm/dogm/grid_geometry.hpp"
+#include "rdogm/dogm/object_params.hpp"
+#include "rdogm/dogm/particle_set.hpp"
+
+namespace rdogm::dogm {
+
+class DogmFilter;
+
+/// Per-object detail of the last extract() (parallel to objects()): what the filters saw.
+struct ObjectDetail {
+  std::uint32_t cells = 0;          ///< distinct grid cells of the cluster
+  double mass = 0.0;                ///< summed particle weight (≈ Σ P(dyn) of its cells)
+  double mean_age_s = 0.0;          ///< weight-averaged particle age
+  double velocity_std_mps = 0.0;    ///< weighted spread of particle velocities (RMS of both axes)
+  double mean_p_dynamic = 0.0;      ///< mean P(dyn) of its cells
+};
+
+/// What the last extract() saw (for diagnostics and the evaluation report).
+struct ExtractionStats {
+  std::size_t dynamic_cells = 0;       ///< cells with particles whose argmax is dynamic
+  std::size_t clustered_particles = 0;  ///< particles given to HDBSCAN*
+  std::size_t clusters = 0;            ///< clusters found
+  std::size_t dropped_small = 0;       ///< clusters below filter.min_cells / min_particles
+  std::size_t dropped_slow = 0;        ///< clusters below filter.min_speed_mps
+  std::size_t dropped_long = 0;        ///< clusters above filter.max_length_m
+  std::size_t dropped_incoherent = 0;  ///< clusters above filter.max_velocity_std_mps or below
+                                       ///< filter.min_mass / min_mean_p_dynamic
+  std::size_t new_tracks = 0;          ///< objects that got a new id this frame
+};
+
+class ObjectExtractor {
+ public:
+  /// Throws ConfigError when params do not validate.
+  explicit ObjectExtractor(const ObjectParams& params);
+
+  /// Objects of the filter's current state at `timestamp_us` (the scan just processed). The
+  /// returned reference stays valid until the next extract() or reset().
+  const std::vector<ObjectState>& extract(const DogmFilter& filter, std::int64_t timestamp_us);
+  /// Same from the parts (tests, or a grid that is not a DogmFilter). `particles` must be sorted
+  /// by cell (cellBegin/cellEnd valid) and sized for `geometry`.
+  const std::vector<ObjectState>& extract(const GridGeometry& geometry, const CellGrid& cells,
+                                          const ParticleSet& particles,
+                                          std::int64_t timestamp_us);
+
+  const std::vector<ObjectState>& objects() const { return objects_; }
+  const std::vector<ObjectDetail>& details() const { return details_; }
+  const ExtractionStats& lastStats() const { return stats_; }
+  const ObjectParams& params() const { return p_; }
+  /// Forgets every track (ids start again at 1).
+  void reset();
+
+ private:
+  struct Cluster {
+    double w = 0.0, wx = 0.0, wy = 0.0, wvx = 0.0, wvy = 0.0, wvv = 0.0, wage_s = 0.0;
+    double sum_pd = 0.0;
+    std::uint32_t n = 0;
+    std::int32_t last_cell = -1;
+    std::vector<cluster::Point2> cell_centres;
+  };
+  struct Track {
+    std::uint32_t id = 0;
+    double x_m = 0.0, y_m = 0.0, vx_mps = 0.0, vy_mps = 0.0;
+    std::int64_t first_us = 0, last_us = 0;
+    double length_m = 0.0, width_m = 0.0, speed_mps = 0.0;  ///< smoothed (class rule)
+  };
+  void associate(std::int64_t timestamp_us);
+
+  ObjectParams p_;
+  cluster::HdbscanParams hp_;
+  std::uint32_t next_id_ = 1;
+  std::vector<Track> tracks_;
+  std::vector<ObjectState> objects_;
+  std::vector<ObjectDetail> details_;
+  std::vector<ObjectDetail> cand_details_;
+  ExtractionStats stats_;
+  // scratch, reused every frame
+  std::vector<cluster::Point2> points_;
+  std::vector<std::uint32_t> point_particle_;
+  std::vector<Cluster> clusters_;
+  std::vector<ObjectState> candidates_;
+  std::vector<std::int64_t> cand_track_;
+  std::vector<std::uint8_t> track_used_;
+  std::vector<std::tuple<double, std::uint32_t, std::uint32_t>> pairs_;
+};
+
+}  // namespace rdogm::dogm

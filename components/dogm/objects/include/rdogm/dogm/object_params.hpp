@@ -1,0 +1,91 @@
+// Parameters of the object extraction (config/objects.yaml). One struct, one home for every value.
+// SI units: metres, seconds, m/s.
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+#include "rdogm/dogm/params.hpp"  // ConfigError
+
+namespace YAML {
+class Node;
+}
+
+namespace rdogm::dogm {
+
+/// Which cells and particles go into the clustering.
+struct ObjectCellParams {
+  double min_p_dynamic = 0.0;     ///< besides argmax = dynamic, P(dyn) must reach this
+  double min_cell_speed_mps = 0.0;  ///< cells whose mean particle speed is lower are left out
+};
+
+/// HDBSCAN* over particle positions (rdogm::cluster::HdbscanParams, see evaluation_metrics.md).
+struct ObjectClusterParams {
+  int min_cluster_size = 20;
+  int min_samples = 10;
+  bool leaf_selection = false;  ///< false: excess of mass
+  bool allow_single_cluster = true;
+  double root_member_max_distance_m = 1.0;
+  double distance_floor_m = 0.2;
+  std::size_t max_points = 6000;  ///< subsampling cap (0: none)
+  double min_membership = 0.0;    ///< particles with a lower membership probability are dropped
+};
+
+/// Which clusters become objects.
+struct ObjectFilterParams {
+  int min_cells = 2;          ///< distinct grid cells of the cluster
+  int min_particles = 20;     ///< particles of the cluster
+  double min_speed_mps = 0.3;  ///< weighted mean particle speed of the cluster
+  double max_length_m = 20.0;  ///< longer clusters are dropped (implausible)
+  double max_velocity_std_mps = 1e9;  ///< clusters with a wider particle velocity spread are dropped
+  double min_mass = 0.0;              ///< summed particle weight of the cluster
+  double min_mean_p_dynamic = 0.0;    ///< mean P(dyn) of the cluster's cells
+};
+
+/// Confidence (score) from particle age and weight, see docs/objects.md:
+/// score = age_share · (1 − exp(−age / age_tau_s)) + (1 − age_share) · (1 − exp(−mass / mass_tau)).
+struct ObjectScoreParams {
+  double age_tau_s = 0.5;   ///< weighted mean particle age at which the age term is 1 − 1/e
+  double mass_tau = 5.0;    ///< summed particle weight (≈ dynamic cells) at which the mass term is 1 − 1/e
+  double age_share = 0.5;   ///< weight of the age term, in [0, 1]
+};
+
+/// Class rule from the track's smoothed extent and speed (first rule that matches wins):
+/// 1. length ≥ large_min_length_m → large_vehicle
+/// 2. speed < pedestrian_max_speed_mps and length < pedestrian_max_length_m → pedestrian
+/// 3. speed < group_max_speed_mps and length < group_max_length_m → pedestrian_group
+/// 4. length < two_wheeler_max_length_m and width < two_wheeler_max_width_m → two_wheeler
+/// 5. otherwise car.
+struct ObjectClassParams {
+  double large_min_length_m = 6.0;
+  double pedestrian_max_speed_mps = 2.2;
+  double pedestrian_max_length_m = 1.0;
+  double group_max_speed_mps = 2.2;
+  double group_max_length_m = 3.0;
+  double two_wheeler_max_length_m = 2.6;
+  double two_wheeler_max_width_m = 1.2;
+};
+
+/// Frame-to-frame association (stable ids, age) and smoothing.
+struct ObjectTrackingParams {
+  double gate_m = 2.5;           ///< max distance of a cluster to a track's predicted centre
+  double max_coast_s = 0.5;      ///< a track not seen for longer is deleted
+  double extent_alpha = 0.2;     ///< EMA factor of the track's length/width/speed (class rule)
+  bool keep_max_extent = true;   ///< the class rule uses the larger of EMA and the current extent
+};
+
+struct ObjectParams {
+  ObjectCellParams cells;
+  ObjectClusterParams cluster;
+  ObjectFilterParams filter;
+  ObjectScoreParams score;
+  ObjectClassParams classes;
+  ObjectTrackingParams tracking;
+
+  static ObjectParams fromYamlFile(const std::string& path);
+  static ObjectParams fromYaml(const YAML::Node& root);
+  /// Throws ConfigError naming the key of the first bad value.
+  void validate() const;
+};
+
+}  // namespace rdogm::dogm

@@ -1,0 +1,254 @@
+#include "rdogm/dogm/object_extractor.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "rdogm/cluster/oriented_box.hpp"
+#include "rdogm/dogm/dogm_filter.hpp"
+#include "rdogm/dogm/object_classifier.hpp"
+
+namespace rdogm::dogm {
+namespace {
+constexpr double kUsToS = 1e-6;
+constexpr double kPi = 3.14159265358979323846;
+}  // namespace
+
+ObjectExtractor::ObjectExtractor(const ObjectParams& params) : p_(params) {
+  p_.validate();
+  hp_.min_cluster_size = p_.cluster.min_cluster_size;
+  hp_.min_samples = p_.cluster.min_samples;
+  hp_.selection = p_.cluster.leaf_selection ? cluster::ClusterSelection::kLeaf
+                                            : cluster::ClusterSelection::kExcessOfMass;
+  hp_.allow_single_cluster = p_.cluster.allow_single_cluster;
+  hp_.root_member_max_distance_m = p_.cluster.root_member_max_distance_m;
+  hp_.distance_floor_m = p_.cluster.distance_floor_m;
+  hp_.max_points = p_.cluster.max_points;
+}
+
+void ObjectExtractor::reset() {
+  next_id_ = 1;
+  tracks_.clear();
+  objects_.clear();
+  details_.clear();
+  stats_ = ExtractionStats{};
+}
+
+const std::vector<ObjectState>& ObjectExtractor::extract(const DogmFilter& filter,
+                                                         std::int64_t timestamp_us) {
+  return extract(filter.geometry(), filter.cells(), filter.particles(), timestamp_us);
+}
+
+const std::vector<ObjectState>& ObjectExtractor::extract(const GridGeometry& geom,
+                                                         const CellGrid& cells,
+                                                         const ParticleSet& particles,
+                                                         std::int64_t timestamp_us) {
+  stats_ = ExtractionStats{};
+  points_.clear();
+  point_particle_.clear();
+  candidates_.clear();
+  cand_details_.clear();
+
+  // 1. Particles of the dynamic cells (particles are sorted by cell).
+  const std::size_t n = particles.size();
+  const double min_speed2 = p_.cells.min_cell_speed_mps * p_.cells.min_cell_speed_mps;
+  std::size_t i = 0;
+  while (i < n) {
+    const std::int32_t c = particles.cell[i];
+    const std::size_t e = particles.cellEnd(c);
+    const bool dynamic = c >= 0 && c < cells.numCells() && cells.argmax(c) == kD &&
+                         cells.p_dynamic[c] >= p_.cells.min_p_dynamic;
+    bool fast = true;
+    if (dynamic && min_speed2 > 0.0) {
+      double vx = 0.0, vy = 0.0;
+      fast = particles.cellMeanVelocity(c, vx, vy) && vx * vx + vy * vy >= min_speed2;
+    }
+    if (dynamic && fast) {
+      ++stats_.dynamic_cells;
+      for (std::size_t k = i; k < e; ++k) {
+        points_.push_back(cluster::Point2{particles.x_m[k], particles.y_m[k]});
+        point_particle_.push_back(static_cast<std::uint32_t>(k));
+      }
+    }
+    i = std::max(e, i + 1);
+  }
+  stats_.clustered_particles = points_.size();
+
+  if (points_.size() >= static_cast<std::size_t>(p_.cluster.min_cluster_size)) {
+    // 2. HDBSCAN* over the particle positions.
+    const cluster::HdbscanResult res = cluster::hdbscan(points_, hp_);
+    stats_.clusters = static_cast<std::size_t>(res.num_clusters);
+    if (clusters_.size() < stats_.clusters) clusters_.resize(stats_.clusters);
+    for (std::size_t k = 0; k < stats_.clusters; ++k) {
+      Cluster& cl = clusters_[k];
+      cl.w = cl.wx = cl.wy = cl.wvx = cl.wvy = cl.wvv = cl.wage_s = cl.sum_pd = 0.0;
+      cl.n = 0;
+      cl.last_cell = -1;
+      cl.cell_centres.clear();
+    }
+    // 3. Per cluster: weighted moments, cells.
+    for (std::size_t q = 0; q < points_.size(); ++q) {
+      const int lab = res.labels[q];
+      if (lab < 0 || res.probabilities[q] < p_.cluster.min_membership) continue;
+      Cluster& cl = clusters_[static_cast<std::size_t>(lab)];
+      const std::uint32_t k = point_particle_[q];
+      // A zero-weight particle still counts for the shape; a tiny floor keeps the mean defined.
+      const double w = std::max(static_cast<double>(particles.weight[k]), 1e-12);
+      cl.w += w;
+      cl.wx += w * particles.x_m[k];
+      cl.wy += w * particles.y_m[k];
+      cl.wvx += w * particles.vx_mps[k];
+      cl.wvy += w * particles.vy_mps[k];
+      cl.wvv += w * (static_cast<double>(particles.vx_mps[k]) * particles.vx_mps[k] +
+                     static_cast<double>(particles.vy_mps[k]) * particles.vy_mps[k]);
+      cl.wage_s += w * static_cast<double>(timestamp_us - particles.birth_us[k]) * kUsToS;
+      ++cl.n;
+      const std::int32_t c = particles.cell[k];
+      if (c != cl.last_cell) {
+        cl.last_cell = c;
+        cl.sum_pd += cells.p_dynamic[c];
+        double cx = 0.0, cy = 0.0;
+        geom.cellCenter(c, cx, cy);
+        cl.cell_centres.push_back(cluster::Point2{cx, cy});
+      }
+    }
+    // 4. Clusters → object candidates.
+    for (std::size_t k = 0; k < stats_.clusters; ++k) {
+      Cluster& cl = clusters_[k];
+      if (cl.n == 0) continue;
+      // Deduplicate cells (a cell split between clusters may reappear non-contiguously).
+      std::sort(cl.cell_centres.begin(), cl.cell_centres.end(),
+                [](const cluster::Point2& a, const cluster::Point2& b) {
+                  return a.x < b.x || (a.x == b.x && a.y < b.y);
+                });
+      cl.cell_centres.erase(std::unique(cl.cell_centres.begin(), cl.cell_centres.end(),
+                                        [](const cluster::Point2& a, const cluster::Point2& b) {
+                                          return a.x == b.x && a.y == b.y;
+                                        }),
+                            cl.cell_centres.end());
+      if (static_cast<int>(cl.cell_centres.size()) < p_.filter.min_cells ||
+          static_cast<int>(cl.n) < p_.filter.min_particles) {
+        ++stats_.dropped_small;
+        continue;
+      }
+      ObjectState o;
+      o.vx_mps = cl.wvx / cl.w;
+      o.vy_mps = cl.wvy / cl.w;
+      const double speed = std::hypot(o.vx_mps, o.vy_mps);
+      if (speed < p_.filter.min_speed_mps) {
+        ++stats_.dropped_slow;
+        continue;
+      }
+      // Oriented box of the cluster's cells (cell centres, grown by one cell).
+      const cluster::OrientedBox box = cluster::minAreaRect(cl.cell_centres);
+      o.length_m = box.length_m + geom.resolution_m;
+      o.width_m = box.width_m + geom.resolution_m;
+      if (o.length_m > p_.filter.max_length_m) {
+        ++stats_.dropped_long;
+        continue;
+      }
+      ObjectDetail det;
+      det.cells = static_cast<std::uint32_t>(cl.cell_centres.size());
+      det.mass = cl.w;
+      det.mean_age_s = std::max(0.0, cl.wage_s / cl.w);
+      const double var = cl.wvv / cl.w - speed * speed;
+      det.velocity_std_mps = std::sqrt(std::max(0.0, var) / 2.0);
+      det.mean_p_dynamic = cl.sum_pd / static_cast<double>(det.cells);
+      if (det.velocity_std_mps > p_.filter.max_velocity_std_mps || det.mass < p_.filter.min_mass ||
+          det.mean_p_dynamic < p_.filter.min_mean_p_dynamic) {
+        ++stats_.dropped_incoherent;
+        continue;
+      }
+      o.x_m = cl.wx / cl.w;
+      o.y_m = cl.wy / cl.w;
+      // Yaw: the box's length axis, turned to point along the motion.
+      double yaw = box.yaw_rad;
+      if (std::cos(yaw) * o.vx_mps + std::sin(yaw) * o.vy_mps < 0.0) yaw += kPi;
+      o.yaw_rad = std::atan2(std::sin(yaw), std::cos(yaw));
+      o.num_particles = cl.n;
+      // Confidence from particle age and weight (docs/objects.md).
+      const double age_s = det.mean_age_s;
+      const double age_term = 1.0 - std::exp(-age_s / p_.score.age_tau_s);
+      const double mass_term = 1.0 - std::exp(-cl.w / p_.score.mass_tau);
+      o.score = std::clamp(
+          p_.score.age_share * age_term + (1.0 - p_.score.age_share) * mass_term, 0.0, 1.0);
+      candidates_.push_back(o);
+      cand_details_.push_back(det);
+    }
+  }
+  associate(timestamp_us);
+  return objects_;
+}
+
+void ObjectExtractor::associate(std::int64_t timestamp_us) {
+  // Greedy one-to-one: (cluster, track) pairs within the gate, nearest first.
+  pairs_.clear();
+  const double gate2 = p_.tracking.gate_m * p_.tracking.gate_m;
+  for (std::size_t t = 0; t < tracks_.size(); ++t) {
+    const Track& tr = tracks_[t];
+    const double dt_s = static_cast<double>(timestamp_us - tr.last_us) * kUsToS;
+    const double px = tr.x_m + tr.vx_mps * dt_s, py = tr.y_m + tr.vy_mps * dt_s;
+    for (std::size_t c = 0; c < candidates_.size(); ++c) {
+      const double dx = candidates_[c].x_m - px, dy = candidates_[c].y_m - py;
+      const double d2 = dx * dx + dy * dy;
+      if (d2 < gate2) {
+        pairs_.emplace_back(d2, static_cast<std::uint32_t>(c), static_cast<std::uint32_t>(t));
+      }
+    }
+  }
+  std::sort(pairs_.begin(), pairs_.end());
+  cand_track_.assign(candidates_.size(), -1);
+  track_used_.assign(tracks_.size(), 0);
+  for (const auto& [d2, c, t] : pairs_) {
+    (void)d2;
+    if (cand_track_[c] >= 0 || track_used_[t]) continue;
+    cand_track_[c] = static_cast<std::int64_t>(t);
+    track_used_[t] = 1;
+  }
+  const double a = p_.tracking.extent_alpha;
+  objects_.clear();
+  details_.clear();
+  for (std::size_t c = 0; c < candidates_.size(); ++c) {
+    ObjectState o = candidates_[c];
+    const double speed = std::hypot(o.vx_mps, o.vy_mps);
+    Track* tr = nullptr;
+    if (cand_track_[c] >= 0) {
+      tr = &tracks_[static_cast<std::size_t>(cand_track_[c])];
+      tr->length_m = (1.0 - a) * tr->length_m + a * o.length_m;
+      tr->width_m = (1.0 - a) * tr->width_m + a * o.width_m;
+      tr->speed_mps = (1.0 - a) * tr->speed_mps + a * speed;
+    } else {
+      Track nt;
+      nt.id = next_id_++;
+      nt.first_us = timestamp_us;
+      nt.length_m = o.length_m;
+      nt.width_m = o.width_m;
+      nt.speed_mps = speed;
+      tracks_.push_back(nt);
+      track_used_.push_back(1);
+      tr = &tracks_.back();
+      ++stats_.new_tracks;
+    }
+    tr->x_m = o.x_m;
+    tr->y_m = o.y_m;
+    tr->vx_mps = o.vx_mps;
+    tr->vy_mps = o.vy_mps;
+    tr->last_us = timestamp_us;
+    o.id = tr->id;
+    o.age_s = static_cast<double>(timestamp_us - tr->first_us) * kUsToS;
+    double len = tr->length_m, wid = tr->width_m;
+    if (p_.tracking.keep_max_extent) {
+      len = std::max(len, o.length_m);
+      wid = std::max(wid, o.width_m);
+    }
+    o.cls = classifyObject(len, wid, tr->speed_mps, p_.classes);
+    objects_.push_back(o);
+    details_.push_back(cand_details_[c]);
+  }
+  // Drop tracks not seen for longer than max_coast_s.
+  const auto max_coast_us = static_cast<std::int64_t>(std::llround(p_.tracking.max_coast_s / kUsToS));
+  tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
+                               [&](const Track& t) { return timestamp_us - t.last_us > max_coast_us; }),
+                tracks_.end());
+}
+
+}  // namespace rdogm::dogm

@@ -1,0 +1,193 @@
+#include "rdogm/dogm/object_params.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <set>
+#include <type_traits>
+
+namespace rdogm::dogm {
+namespace {
+
+[[noreturn]] void fail(const std::string& key, const std::string& problem) {
+  throw ConfigError("objects config: key '" + key + "': " + problem);
+}
+
+// Reads the keys of one YAML map and refuses unknown ones.
+class Section {
+ public:
+  Section(const YAML::Node& node, std::string prefix) : node_(node), prefix_(std::move(prefix)) {
+    if (node_ && !node_.IsMap()) fail(prefix_.empty() ? "<root>" : prefix_, "expected a map");
+  }
+  std::string key(const std::string& k) const { return prefix_.empty() ? k : prefix_ + "." + k; }
+
+  template <typename T>
+  void get(const std::string& k, T& out) {
+    seen_.insert(k);
+    if (!node_) return;
+    const YAML::Node v = node_[k];
+    if (!v) return;
+    if (!v.IsScalar()) fail(key(k), "expected a scalar value");
+    try {
+      if constexpr (std::is_same_v<T, std::size_t>) {
+        const long long x = v.as<long long>();
+        if (x < 0) fail(key(k), "must be >= 0");
+        out = static_cast<std::size_t>(x);
+      } else {
+        out = v.as<T>();
+      }
+    } catch (const YAML::Exception&) {
+      fail(key(k), "cannot parse '" + v.Scalar() + "'");
+    }
+  }
+  YAML::Node sub(const std::string& k) {
+    seen_.insert(k);
+    return node_ ? node_[k] : YAML::Node();
+  }
+  void finish() const {
+    if (!node_) return;
+    for (const auto& kv : node_) {
+      const std::string k = kv.first.as<std::string>();
+      if (!seen_.count(k)) fail(key(k), "unknown key");
+    }
+  }
+
+ private:
+  YAML::Node node_;
+  std::string prefix_;
+  std::set<std::string> seen_;
+};
+
+void positive(const char* key, double v) {
+  if (!std::isfinite(v) || v <= 0.0) fail(key, "must be a finite number > 0");
+}
+void nonNegative(const char* key, double v) {
+  if (!std::isfinite(v) || v < 0.0) fail(key, "must be a finite number >= 0");
+}
+void unit(const char* key, double v) {
+  if (!std::isfinite(v) || v < 0.0 || v > 1.0) fail(key, "must be in [0, 1]");
+}
+
+}  // namespace
+
+ObjectParams ObjectParams::fromYamlFile(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw ConfigError("objects config: cannot read '" + path + "'");
+  } catch (const YAML::Exception& e) {
+    throw ConfigError("objects config: '" + path + "': " + e.msg);
+  }
+  return fromYaml(root);
+}
+
+ObjectParams ObjectParams::fromYaml(const YAML::Node& root) {
+  ObjectParams p;
+  Section r(root, "");
+  {
+    Section s(r.sub("cells"), "cells");
+    s.get("min_p_dynamic", p.cells.min_p_dynamic);
+    s.get("min_cell_speed_mps", p.cells.min_cell_speed_mps);
+    s.finish();
+  }
+  {
+    Section s(r.sub("cluster"), "cluster");
+    s.get("min_cluster_size", p.cluster.min_cluster_size);
+    s.get("min_samples", p.cluster.min_samples);
+    std::string sel = p.cluster.leaf_selection ? "leaf" : "eom";
+    s.get("selection", sel);
+    if (sel == "leaf") {
+      p.cluster.leaf_selection = true;
+    } else if (sel == "eom") {
+      p.cluster.leaf_selection = false;
+    } else {
+      fail("cluster.selection", "must be 'eom' or 'leaf' (got '" + sel + "')");
+    }
+    s.get("allow_single_cluster", p.cluster.allow_single_cluster);
+    s.get("root_member_max_distance_m", p.cluster.root_member_max_distance_m);
+    s.get("distance_floor_m", p.cluster.distance_floor_m);
+    s.get("max_points", p.cluster.max_points);
+    s.get("min_membership", p.cluster.min_membership);
+    s.finish();
+  }
+  {
+    Section s(r.sub("filter"), "filter");
+    s.get("min_cells", p.filter.min_cells);
+    s.get("min_particles", p.filter.min_particles);
+    s.get("min_speed_mps", p.filter.min_speed_mps);
+    s.get("max_length_m", p.filter.max_length_m);
+    s.get("max_velocity_std_mps", p.filter.max_velocity_std_mps);
+    s.get("min_mass", p.filter.min_mass);
+    s.get("min_mean_p_dynamic", p.filter.min_mean_p_dynamic);
+    s.finish();
+  }
+  {
+    Section s(r.sub("score"), "score");
+    s.get("age_tau_s", p.score.age_tau_s);
+    s.get("mass_tau", p.score.mass_tau);
+    s.get("age_share", p.score.age_share);
+    s.finish();
+  }
+  {
+    Section s(r.sub("classes"), "classes");
+    s.get("large_min_length_m", p.classes.large_min_length_m);
+    s.get("pedestrian_max_speed_mps", p.classes.pedestrian_max_speed_mps);
+    s.get("pedestrian_max_length_m", p.classes.pedestrian_max_length_m);
+    s.get("group_max_speed_mps", p.classes.group_max_speed_mps);
+    s.get("group_max_length_m", p.classes.group_max_length_m);
+    s.get("two_wheeler_max_length_m", p.classes.two_wheeler_max_length_m);
+    s.get("two_wheeler_max_width_m", p.classes.two_wheeler_max_width_m);
+    s.finish();
+  }
+  {
+    Section s(r.sub("tracking"), "tracking");
+    s.get("gate_m", p.tracking.gate_m);
+    s.get("max_coast_s", p.tracking.max_coast_s);
+    s.get("extent_alpha", p.tracking.extent_alpha);
+    s.get("keep_max_extent", p.tracking.keep_max_extent);
+    s.finish();
+  }
+  r.finish();
+  p.validate();
+  return p;
+}
+
+void ObjectParams::validate() const {
+  unit("cells.min_p_dynamic", cells.min_p_dynamic);
+  nonNegative("cells.min_cell_speed_mps", cells.min_cell_speed_mps);
+  if (cluster.min_cluster_size < 2) fail("cluster.min_cluster_size", "must be >= 2");
+  if (cluster.min_samples < 0) fail("cluster.min_samples", "must be >= 0");
+  nonNegative("cluster.root_member_max_distance_m", cluster.root_member_max_distance_m);
+  positive("cluster.distance_floor_m", cluster.distance_floor_m);
+  if (cluster.max_points != 0 && cluster.max_points < 2 * static_cast<std::size_t>(
+                                                              cluster.min_cluster_size)) {
+    fail("cluster.max_points", "must be 0 or >= 2 * min_cluster_size");
+  }
+  unit("cluster.min_membership", cluster.min_membership);
+  if (filter.min_cells < 1) fail("filter.min_cells", "must be >= 1");
+  if (filter.min_particles < 1) fail("filter.min_particles", "must be >= 1");
+  nonNegative("filter.min_speed_mps", filter.min_speed_mps);
+  positive("filter.max_length_m", filter.max_length_m);
+  positive("filter.max_velocity_std_mps", filter.max_velocity_std_mps);
+  nonNegative("filter.min_mass", filter.min_mass);
+  unit("filter.min_mean_p_dynamic", filter.min_mean_p_dynamic);
+  positive("score.age_tau_s", score.age_tau_s);
+  positive("score.mass_tau", score.mass_tau);
+  unit("score.age_share", score.age_share);
+  positive("classes.large_min_length_m", classes.large_min_length_m);
+  nonNegative("classes.pedestrian_max_speed_mps", classes.pedestrian_max_speed_mps);
+  nonNegative("classes.pedestrian_max_length_m", classes.pedestrian_max_length_m);
+  nonNegative("classes.group_max_speed_mps", classes.group_max_speed_mps);
+  nonNegative("classes.group_max_length_m", classes.group_max_length_m);
+  nonNegative("classes.two_wheeler_max_length_m", classes.two_wheeler_max_length_m);
+  nonNegative("classes.two_wheeler_max_width_m", classes.two_wheeler_max_width_m);
+  positive("tracking.gate_m", tracking.gate_m);
+  nonNegative("tracking.max_coast_s", tracking.max_coast_s);
+  if (!std::isfinite(tracking.extent_alpha) || tracking.extent_alpha <= 0.0 ||
+      tracking.extent_alpha > 1.0) {
+    fail("tracking.extent_alpha", "must be in (0, 1]");
+  }
+}
+
+}  // namespace rdogm::dogm
