@@ -1,5 +1,5 @@
 # Converters between core types and DDS messages: the one place per message family.
-add_library(rdogm_convert src/convert.cpp)
+add_library(rdogm_convert src/convert.cpp src/ros2_input.cpp)
 target_include_directories(rdogm_convert PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rdogm_convert PUBLIC rdogm_common rdogm_msgs)
 target_compile_options(rdogm_convert PRIVATE ${RDOGM_WARNINGS})

@@ -2,7 +2,9 @@
 // RadarScenes-layout sequence (real or simulated) on rt/radar/scan, paced in real time × --rate
 // (0: as fast as the subscribers keep up, lossless), with the ego pose and velocities filled.
 // Exits 0 at the end of the sequence once every sample is acknowledged.
-// (The ROS 2 input mode, --ros2-input, belongs to the ROS 2 interop work.)
+// --ros2-input: instead, converts ROS 2 radar topics (rt/radar/points sensor_msgs/PointCloud2,
+// rt/radar/returns radar_msgs/RadarScan) with rt/odom (nav_msgs/Odometry) into the same
+// rt/radar/scan stream until SIGINT/SIGTERM (ros2_input_node.cpp; docs/ros2.md).
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -11,6 +13,7 @@
 #include <string>
 #include <thread>
 
+#include "rdogm/bridge/ros2_input_node.hpp"
 #include "rdogm/convert/convert.hpp"
 #include "rdogm/dds/endpoint.hpp"
 #include "rdogm/dds/shutdown.hpp"
@@ -34,8 +37,10 @@ int fail(const std::string& message) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"dogm_bridge: publishes a RadarScenes-layout sequence as rdogm_msgs/RadarScan on "
-               "rt/radar/scan"};
+  CLI::App app{
+      "dogm_bridge: publishes rdogm_msgs/RadarScan on rt/radar/scan, from a "
+      "RadarScenes-layout sequence (--dataset, --sequence) or from ROS 2 radar topics "
+      "and odometry (--ros2-input, docs/ros2.md)"};
   std::string dataset_dir, sequence, profiles;
   std::string config = std::string(RDOGM_CONFIG_DIR) + "/sim/radarscenes_reader.yaml";
   double rate = 1.0;
@@ -43,10 +48,29 @@ int main(int argc, char** argv) {
   int wait_readers = 1;
   double match_timeout_s = 30.0;
   double progress_period_s = 1.0;
-  app.add_option("--dataset", dataset_dir, "RadarScenes-layout dataset folder")->required();
-  app.add_option("--sequence", sequence, "sequence name, e.g. sequence_1")->required();
-  app.add_option("--rate", rate, "replay speed: 1 = real time, 2 = twice as fast, 0 = as fast as "
-                                 "the subscribers keep up (nothing dropped)")
+  rdogm::bridge::Ros2InputOptions ros2;
+  ros2.sensors_file = std::string(RDOGM_CONFIG_DIR) + "/sensors.yaml";
+  bool ros2_input = false;
+  auto* dataset_opt = app.add_option("--dataset", dataset_dir, "RadarScenes-layout dataset folder");
+  auto* sequence_opt = app.add_option("--sequence", sequence, "sequence name, e.g. sequence_1");
+  auto* ros2_flag = app.add_flag("--ros2-input", ros2_input,
+                                 "convert ROS 2 radar topics (rt/radar/points, rt/radar/returns) "
+                                 "and rt/odom instead of replaying a dataset");
+  ros2_flag->excludes(dataset_opt)->excludes(sequence_opt);
+  app.add_option("--sensors", ros2.sensors_file,
+                 "--ros2-input: mountings by frame_id and timing bounds (YAML)");
+  app.add_option("--inputs", ros2.inputs, "--ros2-input: radar topics to subscribe")
+      ->check(CLI::IsMember({"points", "returns", "both"}));
+  app.add_option("--range-rate", ros2.range_rate_override,
+                 "--ros2-input: override the config: the drivers' range rate is raw or "
+                 "already ego-compensated")
+      ->check(CLI::IsMember({"raw", "compensated"}));
+  app.add_option("--duration", ros2.duration_s,
+                 "--ros2-input: stop after this many seconds (0: at SIGINT/SIGTERM)")
+      ->check(CLI::Range(0.0, 1e7));
+  app.add_option("--rate", rate,
+                 "replay speed: 1 = real time, 2 = twice as fast, 0 = as fast as "
+                 "the subscribers keep up (nothing dropped)")
       ->check(CLI::Range(0.0, 1000.0));
   app.add_option("--config", config, "reader options (YAML)");
   app.add_option("--domain", domain, "DDS domain id (default: ROS_DOMAIN_ID, else 0)");
@@ -63,6 +87,17 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     return fail(e.what());
+  }
+  if (ros2_input) {
+    ros2.domain = domain;
+    ros2.profiles_file = profiles;
+    ros2.log_period_s = progress_period_s;
+    ros2.wait_readers = wait_readers;
+    ros2.match_timeout_s = match_timeout_s;
+    return rdogm::bridge::runRos2Input(ros2);
+  }
+  if (dataset_dir.empty() || sequence.empty()) {
+    return fail("--dataset and --sequence are required (or --ros2-input)");
   }
 
   std::optional<rdogm::radarscenes::SequenceReader> reader;
@@ -107,9 +142,11 @@ int main(int argc, char** argv) {
         first = false;
       }
       if (rate > 0.0) {
-        const double offset_s = static_cast<double>(record.scan.timestamp_us - first_us) * 1e-6 / rate;
-        const auto due = wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                          std::chrono::duration<double>(offset_s));
+        const double offset_s =
+            static_cast<double>(record.scan.timestamp_us - first_us) * 1e-6 / rate;
+        const auto due =
+            wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                             std::chrono::duration<double>(offset_s));
         const auto now = std::chrono::steady_clock::now();
         if (due > now && rdogm::dds::waitForShutdown(due - now)) break;
       }

@@ -1,0 +1,274 @@
+// Cross-vendor ROS 2 interop, end to end, as separate processes: a Cyclone DDS publisher (the ROS 2
+// radar driver and localisation stand-in) plays a simulated crossing-vehicle sequence as
+// sensor_msgs/PointCloud2 (or radar_msgs/RadarScan) + nav_msgs/Odometry; dogm_bridge --ros2-input
+// and dogm_node run on Fast DDS over loopback UDP; a Cyclone subscriber (the ROS 2 tool stand-in)
+// receives nav_msgs/OccupancyGrid on rt/dogm/occupancy. Checked: the grids are in `odom`, the
+// cells at the true car position (objects_gt.csv) are occupied, most of the grid is not, and the
+// bridge converted nearly every scan without refusals or drops.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "rdogm/radarscenes/dataset.hpp"
+#include "rdogm/radarscenes/objects_gt.hpp"
+#include "rdogm/radarscenes/sequence_reader.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Cyclone pinned to loopback, unicast discovery of 127.0.0.1 (participant indices 0..20).
+const char* kCycloneUri =
+    "<CycloneDDS><Domain><General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces>"
+    "</General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
+    "<MaxAutoParticipantIndex>20</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/>"
+    "</Peers></Discovery></Domain></CycloneDDS>";
+
+int baseDomain() {
+  const char* env = std::getenv("RDOGM_TEST_DOMAIN");
+  return env != nullptr ? std::atoi(env) : 50;
+}
+
+pid_t spawn(const std::vector<std::string>& args, const fs::path& out, const fs::path& err,
+            bool cyclone) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (cyclone) setenv("CYCLONEDDS_URI", kCycloneUri, 1);
+    if (!freopen(out.c_str(), "w", stdout) || !freopen(err.c_str(), "w", stderr)) _exit(126);
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+/// Waits for `pid` up to `timeout`; kills it after that. Returns the exit code (-1: killed).
+int waitExit(pid_t pid, std::chrono::seconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  int status = 0;
+  while (std::chrono::steady_clock::now() < deadline) {
+    const pid_t r = waitpid(pid, &status, WNOHANG);
+    if (r == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  return -1;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// "name N" counter from the bridge's final line.
+long counter(const std::string& line, const std::string& name) {
+  const auto at = line.find(" " + name + " ");
+  if (at == std::string::npos) return -1;
+  return std::atol(line.c_str() + at + name.size() + 2);
+}
+
+struct Grid {
+  std::int64_t stamp_us = 0;
+  std::string frame_id;
+  double resolution = 0, origin_x = 0, origin_y = 0;
+  int width = 0, height = 0;
+  std::vector<std::int8_t> data;
+};
+
+std::vector<Grid> readGrids(const fs::path& dir) {
+  std::vector<Grid> grids;
+  std::ifstream index(dir / "occupancy.txt");
+  int n;
+  long sec;
+  unsigned long nsec;
+  Grid g;
+  while (index >> n >> sec >> nsec >> g.frame_id >> g.resolution >> g.width >> g.height >>
+         g.origin_x >> g.origin_y) {
+    g.stamp_us = sec * 1000000 + static_cast<long>(nsec / 1000);
+    std::ifstream bin(dir / ("occupancy_" + std::to_string(n) + ".bin"), std::ios::binary);
+    g.data.assign(static_cast<std::size_t>(g.width) * static_cast<std::size_t>(g.height), 0);
+    bin.read(reinterpret_cast<char*>(g.data.data()), static_cast<std::streamsize>(g.data.size()));
+    if (bin.gcount() == static_cast<std::streamsize>(g.data.size())) grids.push_back(g);
+  }
+  return grids;
+}
+
+/// Largest occupancy value of the cells whose centres lie within radius_m of (x, y); -2 if none.
+int maxOccupancyNear(const Grid& g, double x, double y, double radius_m) {
+  int best = -2;
+  for (int row = 0; row < g.height; ++row) {
+    for (int col = 0; col < g.width; ++col) {
+      const double cx = g.origin_x + (col + 0.5) * g.resolution;
+      const double cy = g.origin_y + (row + 0.5) * g.resolution;
+      if (std::hypot(cx - x, cy - y) <= radius_m) {
+        best =
+            std::max(best, static_cast<int>(g.data[static_cast<std::size_t>(row) * g.width + col]));
+      }
+    }
+  }
+  return best;
+}
+
+class CycloneRos2Pipeline : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    std::string tmpl = (fs::temp_directory_path() / "rdogm_ros2_XXXXXX").string();
+    dir_ = fs::path(mkdtemp(tmpl.data()));
+    const std::string cmd = std::string(RDOGM_BIN_DIR) +
+                            "/dogm_sim --scenario crossing_vehicle --sensors paper --duration 6 "
+                            "--out " +
+                            (dir_ / "ds").string() + " >/dev/null 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    // The paper's sensor set, as config/sensors.yaml would list it, keyed by frame_id.
+    const auto ds = rdogm::radarscenes::Dataset::open((dir_ / "ds").string());
+    std::ofstream y(dir_ / "sensors.yaml");
+    y.precision(17);
+    y << "range_rate: raw\nsensors:\n";
+    for (const auto& s : ds.sensors()) {
+      y << "  radar_" << s.id << ": {id: " << s.id << ", x_m: " << s.x_m << ", y_m: " << s.y_m
+        << ", yaw_rad: " << s.yaw_rad << ", fov_half_rad: " << s.fov_half_rad
+        << ", min_range_m: " << s.min_range_m << ", max_range_m: " << s.max_range_m
+        << ", range_std_m: " << s.range_std_m << ", azimuth_std_rad: " << s.azimuth_std_rad
+        << ", range_rate_std_mps: " << s.range_rate_std_mps << "}\n";
+    }
+    auto reader = rdogm::radarscenes::SequenceReader::open(ds, "sequence_1");
+    num_scans_ = reader.scanTimestamps().size();
+    gt_ =
+        rdogm::radarscenes::readObjectsGt((dir_ / "ds" / "sequence_1" / "objects_gt.csv").string());
+  }
+  static void TearDownTestSuite() {
+    if (keep_ || std::getenv("RDOGM_KEEP_TEST_DIRS") != nullptr) {
+      std::printf("logs and grids kept in %s\n", dir_.c_str());
+    } else {
+      fs::remove_all(dir_);
+    }
+  }
+  void TearDown() override {
+    if (HasFailure()) keep_ = true;
+  }
+
+  /// Runs the whole pipeline with `mode` (points | returns) input on `domain`.
+  void runPipeline(const std::string& mode, int domain) {
+    const fs::path run = dir_ / mode;
+    fs::create_directories(run);
+    const std::string bin = RDOGM_BIN_DIR, tests = RDOGM_TEST_BIN_DIR;
+    const std::string d = std::to_string(domain);
+    const std::string profiles = std::string(RDOGM_CONFIG_DIR) + "/dds/loopback_udp.xml";
+    const pid_t sub = spawn({tests + "/cyclone_ros2_subscriber", d, "120", run.string()},
+                            run / "sub.out", run / "sub.err", true);
+    const pid_t node = spawn({bin + "/dogm_node", "--domain", d, "--profiles", profiles},
+                             run / "node.out", run / "node.err", false);
+    const pid_t bridge =
+        spawn({bin + "/dogm_bridge", "--ros2-input", "--inputs", mode, "--sensors",
+               (dir_ / "sensors.yaml").string(), "--domain", d, "--profiles", profiles},
+              run / "bridge.out", run / "bridge.err", false);
+    const pid_t pub = spawn(
+        {tests + "/cyclone_radar_publisher", d, (dir_ / "ds").string(), "sequence_1", mode, "1.0"},
+        run / "pub.out", run / "pub.err", true);
+    ASSERT_GT(sub, 0);
+    ASSERT_GT(node, 0);
+    ASSERT_GT(bridge, 0);
+    ASSERT_GT(pub, 0);
+    const int pub_rc = waitExit(pub, std::chrono::seconds(90));
+    // Let dogm_node work off what the bridge queued and publish its last occupancy views.
+    std::this_thread::sleep_for(std::chrono::seconds(3));
+    kill(bridge, SIGTERM);
+    const int bridge_rc = waitExit(bridge, std::chrono::seconds(15));
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+    kill(node, SIGTERM);
+    const int node_rc = waitExit(node, std::chrono::seconds(15));
+    kill(sub, SIGTERM);
+    const int sub_rc = waitExit(sub, std::chrono::seconds(10));
+    ASSERT_EQ(pub_rc, 0) << slurp(run / "pub.err");
+    EXPECT_EQ(bridge_rc, 0) << slurp(run / "bridge.err");
+    EXPECT_EQ(node_rc, 0) << slurp(run / "node.err");
+    ASSERT_EQ(sub_rc, 0) << "no OccupancyGrid reached the Cyclone subscriber\n"
+                         << slurp(run / "sub.err") << slurp(run / "bridge.err");
+
+    // The bridge: nearly every scan converted, none refused, none of unknown frame.
+    const std::string log = slurp(run / "bridge.err");
+    const auto done = log.rfind("ros2-input done: ");
+    ASSERT_NE(done, std::string::npos) << log;
+    const std::string totals = log.substr(done);
+    const long received = counter(totals, mode == "points" ? "clouds" : "returns");
+    const long published = counter(totals, "published");
+    std::printf("%s: %zu scans in the sequence; bridge: %s", mode.c_str(), num_scans_,
+                totals.c_str());
+    EXPECT_GE(received, static_cast<long>(0.95 * static_cast<double>(num_scans_))) << totals;
+    EXPECT_GE(published, static_cast<long>(0.9 * static_cast<double>(num_scans_))) << totals;
+    EXPECT_EQ(counter(totals, "refused"), 0) << totals;
+    EXPECT_EQ(counter(totals, "unknown_frame"), 0) << totals;
+    EXPECT_GT(counter(totals, "odometry"), 300) << totals;
+
+    // The grids: in odom, the car's cells occupied once the filter has seen it for a while.
+    const std::vector<Grid> grids = readGrids(run);
+    ASSERT_GE(grids.size(), 3u) << slurp(run / "node.err");
+    const std::int64_t t_first = gt_.front().timestamp_us;
+    int checked = 0, occupied = 0;
+    for (const Grid& g : grids) {
+      EXPECT_EQ(g.frame_id, "odom");
+      EXPECT_GT(g.width, 0);
+      // The car enters the radars' coverage about 3 s into the sequence (the same in replay mode).
+      if (g.stamp_us < t_first + kCarVisibleAfterUs) continue;
+      // The ground-truth car at the grid's stamp (closest row).
+      const rdogm::radarscenes::GtObject* car = nullptr;
+      for (const auto& o : gt_) {
+        if (o.label_id != 0) continue;
+        if (car == nullptr ||
+            std::llabs(o.timestamp_us - g.stamp_us) < std::llabs(car->timestamp_us - g.stamp_us)) {
+          car = &o;
+        }
+      }
+      ASSERT_NE(car, nullptr);
+      const int near = maxOccupancyNear(g, car->x_seq_m, car->y_seq_m, 1.5);
+      std::size_t high = 0;
+      for (std::int8_t v : g.data) high += v >= 50 ? 1 : 0;
+      const double high_fraction = static_cast<double>(high) / static_cast<double>(g.data.size());
+      std::printf(
+          "%s: grid at %.3f s: car at (%.2f, %.2f): max occupancy within 1.5 m %d; "
+          "%.2f %% of all cells >= 50\n",
+          mode.c_str(), (g.stamp_us - t_first) * 1e-6, car->x_seq_m, car->y_seq_m, near,
+          100.0 * high_fraction);
+      ++checked;
+      occupied += near >= kOccupiedValue ? 1 : 0;
+      EXPECT_LT(high_fraction, 0.05) << "the grid is not mostly occupied";
+    }
+    ASSERT_GE(checked, 2);
+    EXPECT_GE(occupied, checked - 1) << "car cells occupied in too few grids";
+  }
+
+  static constexpr int kOccupiedValue = 65;
+  static constexpr std::int64_t kCarVisibleAfterUs = 3500000;
+  static inline fs::path dir_;
+  static inline bool keep_ = false;
+  static inline std::size_t num_scans_ = 0;
+  static inline std::vector<rdogm::radarscenes::GtObject> gt_;
+};
+
+TEST_F(CycloneRos2Pipeline, PointCloud2AndOdometryInOccupancyGridWithTheCarOccupiedOut) {
+  runPipeline("points", baseDomain());
+}
+
+TEST_F(CycloneRos2Pipeline, RadarMsgsRadarScanAndOdometryInOccupancyGridWithTheCarOccupiedOut) {
+  runPipeline("returns", baseDomain() + 1);
+}
+
+}  // namespace
