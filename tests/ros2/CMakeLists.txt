@@ -15,7 +15,10 @@ if(RDOGM_CYCLONE_TESTS AND TARGET dogm_bridge AND TARGET dogm_node AND TARGET do
     geometry_msgs/msg/TwistWithCovariance nav_msgs/msg/Odometry
     nav_msgs/msg/MapMetaData nav_msgs/msg/OccupancyGrid
     sensor_msgs/msg/PointField sensor_msgs/msg/PointCloud2
-    radar_msgs/msg/RadarReturn radar_msgs/msg/RadarScan octomap_msgs/msg/Octomap)
+    radar_msgs/msg/RadarReturn radar_msgs/msg/RadarScan octomap_msgs/msg/Octomap
+    builtin_interfaces/msg/Duration std_msgs/msg/ColorRGBA sensor_msgs/msg/CompressedImage
+    visualization_msgs/msg/UVCoordinate visualization_msgs/msg/MeshFile
+    visualization_msgs/msg/Marker visualization_msgs/msg/MarkerArray)
   set(_ros2_idl_files)
   foreach(f ${_ros2_idl})
     list(APPEND _ros2_idl_files ${IDL_ROOT}/${f}.idl)
@@ -44,4 +47,8 @@ if(RDOGM_CYCLONE_TESTS AND TARGET dogm_bridge AND TARGET dogm_node AND TARGET do
     RDOGM_TEST_BIN_DIR="${CMAKE_BINARY_DIR}/tests")
   add_dependencies(test_ros2_cyclone_pipeline cyclone_radar_publisher cyclone_ros2_subscriber
                    dogm_bridge dogm_node dogm_sim)
+  if(TARGET static_map_exporter)  # the Octomap check runs only with the exporter in the build
+    add_dependencies(test_ros2_cyclone_pipeline static_map_exporter)
+    target_compile_definitions(test_ros2_cyclone_pipeline PRIVATE RDOGM_TEST_WITH_EXPORTER=1)
+  endif()
 endif()

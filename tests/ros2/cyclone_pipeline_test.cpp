@@ -2,9 +2,12 @@
 // radar driver and localisation stand-in) plays a simulated crossing-vehicle sequence as
 // sensor_msgs/PointCloud2 (or radar_msgs/RadarScan) + nav_msgs/Odometry; dogm_bridge --ros2-input
 // and dogm_node run on Fast DDS over loopback UDP; a Cyclone subscriber (the ROS 2 tool stand-in)
-// receives nav_msgs/OccupancyGrid on rt/dogm/occupancy. Checked: the grids are in `odom`, the
-// cells at the true car position (objects_gt.csv) are occupied, most of the grid is not, and the
-// bridge converted nearly every scan without refusals or drops.
+// receives nav_msgs/OccupancyGrid on rt/dogm/occupancy, visualization_msgs/MarkerArray on
+// rt/dogm/markers and octomap_msgs/Octomap on rt/static_map/octomap (static_map_exporter runs
+// too). Checked: the grids are in `odom`, the cells at the true car position (objects_gt.csv) are
+// occupied, most of the grid is not; every marker array starts with DELETEALL and boxes appear
+// near the true car; the octomap is binary with data; the bridge converted nearly every scan
+// without refusals or drops.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -28,7 +31,13 @@
 
 namespace fs = std::filesystem;
 
+#ifndef RDOGM_TEST_WITH_EXPORTER
+#define RDOGM_TEST_WITH_EXPORTER 0
+#endif
+
 namespace {
+
+constexpr bool kWithExporter = RDOGM_TEST_WITH_EXPORTER != 0;
 
 // Cyclone pinned to loopback, unicast discovery of 127.0.0.1 (participant indices 0..20).
 const char* kCycloneUri =
@@ -176,16 +185,22 @@ class CycloneRos2Pipeline : public ::testing::Test {
                             run / "sub.out", run / "sub.err", true);
     const pid_t node = spawn({bin + "/dogm_node", "--domain", d, "--profiles", profiles},
                              run / "node.out", run / "node.err", false);
+    const pid_t exporter =
+        !kWithExporter ? 1
+                       : spawn({bin + "/static_map_exporter", "--out", (run / "static.bt").string(),
+                                "--domain", d, "--profiles", profiles},
+                               run / "exporter.out", run / "exporter.err", false);
     const pid_t bridge =
         spawn({bin + "/dogm_bridge", "--ros2-input", "--inputs", mode, "--sensors",
                (dir_ / "sensors.yaml").string(), "--domain", d, "--profiles", profiles},
               run / "bridge.out", run / "bridge.err", false);
-    const pid_t pub = spawn(
-        {tests + "/cyclone_radar_publisher", d, (dir_ / "ds").string(), "sequence_1", mode, "1.0"},
-        run / "pub.out", run / "pub.err", true);
+    const pid_t pub = spawn({tests + "/cyclone_radar_publisher", d, (dir_ / "ds").string(),
+                             "sequence_1", mode, kPlayRate},
+                            run / "pub.out", run / "pub.err", true);
     ASSERT_GT(sub, 0);
     ASSERT_GT(node, 0);
     ASSERT_GT(bridge, 0);
+    ASSERT_GT(exporter, 0);
     ASSERT_GT(pub, 0);
     const int pub_rc = waitExit(pub, std::chrono::seconds(90));
     // Let dogm_node work off what the bridge queued and publish its last occupancy views.
@@ -195,11 +210,18 @@ class CycloneRos2Pipeline : public ::testing::Test {
     std::this_thread::sleep_for(std::chrono::seconds(1));
     kill(node, SIGTERM);
     const int node_rc = waitExit(node, std::chrono::seconds(15));
+    int exporter_rc = 0;
+    if (kWithExporter) {
+      kill(exporter, SIGTERM);  // it publishes its map once more at shutdown
+      exporter_rc = waitExit(exporter, std::chrono::seconds(15));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
     kill(sub, SIGTERM);
     const int sub_rc = waitExit(sub, std::chrono::seconds(10));
     ASSERT_EQ(pub_rc, 0) << slurp(run / "pub.err");
     EXPECT_EQ(bridge_rc, 0) << slurp(run / "bridge.err");
     EXPECT_EQ(node_rc, 0) << slurp(run / "node.err");
+    EXPECT_EQ(exporter_rc, 0) << slurp(run / "exporter.err");
     ASSERT_EQ(sub_rc, 0) << "no OccupancyGrid reached the Cyclone subscriber\n"
                          << slurp(run / "sub.err") << slurp(run / "bridge.err");
 
@@ -228,15 +250,7 @@ class CycloneRos2Pipeline : public ::testing::Test {
       EXPECT_GT(g.width, 0);
       // The car enters the radars' coverage about 3 s into the sequence (the same in replay mode).
       if (g.stamp_us < t_first + kCarVisibleAfterUs) continue;
-      // The ground-truth car at the grid's stamp (closest row).
-      const rdogm::radarscenes::GtObject* car = nullptr;
-      for (const auto& o : gt_) {
-        if (o.label_id != 0) continue;
-        if (car == nullptr ||
-            std::llabs(o.timestamp_us - g.stamp_us) < std::llabs(car->timestamp_us - g.stamp_us)) {
-          car = &o;
-        }
-      }
+      const rdogm::radarscenes::GtObject* car = carAt(g.stamp_us);
       ASSERT_NE(car, nullptr);
       const int near = maxOccupancyNear(g, car->x_seq_m, car->y_seq_m, 1.5);
       std::size_t high = 0;
@@ -253,9 +267,108 @@ class CycloneRos2Pipeline : public ::testing::Test {
     }
     ASSERT_GE(checked, 2);
     EXPECT_GE(occupied, checked - 1) << "car cells occupied in too few grids";
+    checkMarkers(run, mode);
+    if (kWithExporter) {
+      checkOctomap(run);
+    } else {
+      std::printf("static_map_exporter not in this build: Octomap not checked\n");
+    }
+  }
+
+  /// Ground-truth car at the stamp (closest row).
+  const rdogm::radarscenes::GtObject* carAt(std::int64_t t_us) const {
+    const rdogm::radarscenes::GtObject* car = nullptr;
+    for (const auto& o : gt_) {
+      if (o.label_id != 0) continue;
+      if (car == nullptr ||
+          std::llabs(o.timestamp_us - t_us) < std::llabs(car->timestamp_us - t_us)) {
+        car = &o;
+      }
+    }
+    return car;
+  }
+
+  /// markers.txt: "sec nanosec count first_action" then " type:action:ns:x:y:sx:sy" per marker.
+  void checkMarkers(const fs::path& run, const std::string& mode) const {
+    std::ifstream in(run / "markers.txt");
+    std::string line;
+    int arrays = 0, late = 0, late_with_car_box = 0;
+    std::size_t boxes_total = 0;
+    while (std::getline(in, line)) {
+      std::istringstream ls(line);
+      long sec;
+      unsigned long nsec;
+      unsigned count;
+      int first_action;
+      ls >> sec >> nsec >> count >> first_action;
+      ++arrays;
+      ASSERT_GE(count, 1u) << line;
+      EXPECT_EQ(first_action, 3) << "not DELETEALL first: " << line;
+      const std::int64_t t = sec * 1000000 + static_cast<long>(nsec / 1000);
+      const auto* car = carAt(t);
+      ASSERT_NE(car, nullptr);
+      std::string item;
+      int near_boxes = 0;
+      while (ls >> item) {
+        int type, action;
+        char ns[64];
+        double x, y, sx, sy;
+        if (std::sscanf(item.c_str(), "%d:%d:%63[^:]:%lf:%lf:%lf:%lf", &type, &action, ns, &x, &y,
+                        &sx, &sy) != 7) {
+          ADD_FAILURE() << "bad marker " << item;
+          continue;
+        }
+        if (type == 1 && action == 0 && std::string(ns) == "objects") {
+          ++boxes_total;
+          if (std::hypot(x - car->x_seq_m, y - car->y_seq_m) <= kBoxGate_m) ++near_boxes;
+        }
+      }
+      if (t >= gt_.front().timestamp_us + kCarVisibleAfterUs) {
+        ++late;
+        late_with_car_box += near_boxes == 1 ? 1 : 0;
+      }
+    }
+    std::printf(
+        "%s: %d marker arrays, %zu boxes; after %.1f s %d of %d arrays have one box within "
+        "%.1f m of the true car\n",
+        mode.c_str(), arrays, boxes_total, kCarVisibleAfterUs * 1e-6, late_with_car_box, late,
+        kBoxGate_m);
+    EXPECT_GE(arrays, 10) << "too few MarkerArrays reached the Cyclone subscriber";
+    EXPECT_GE(late_with_car_box, late / 5)
+        << "too few MarkerArrays with exactly one box near the true car";
+    EXPECT_GE(late_with_car_box, 1) << "no MarkerArray had a box near the true car";
+  }
+
+  /// octomap.txt: "sec nanosec frame_id binary id resolution bytes" per message.
+  void checkOctomap(const fs::path& run) const {
+    std::ifstream in(run / "octomap.txt");
+    long sec;
+    unsigned long nsec;
+    std::string frame, id;
+    int binary;
+    double resolution;
+    std::size_t bytes;
+    int maps = 0;
+    std::size_t last_bytes = 0;
+    while (in >> sec >> nsec >> frame >> binary >> id >> resolution >> bytes) {
+      ++maps;
+      EXPECT_EQ(frame, "odom");
+      EXPECT_EQ(binary, 1);
+      EXPECT_EQ(id, "OcTree");
+      EXPECT_GT(resolution, 0.0);
+      last_bytes = bytes;
+    }
+    std::printf("octomap: %d messages, last %zu bytes\n", maps, last_bytes);
+    EXPECT_GE(maps, 1) << "no Octomap reached the Cyclone subscriber";
+    EXPECT_GT(last_bytes, 0u) << "the Octomap has no binary data";
   }
 
   static constexpr int kOccupiedValue = 65;
+  // Half real time: on the shared 2-core machine six processes (and the 2 MB grid stream to the
+  // exporter) make dogm_node slower than the 95 scans/s of five radars; the bridge would then
+  // drop scans as too old, which is right for a live system but not what this test is about.
+  static constexpr const char* kPlayRate = "0.5";
+  static constexpr double kBoxGate_m = 2.5;
   static constexpr std::int64_t kCarVisibleAfterUs = 3500000;
   static inline fs::path dir_;
   static inline bool keep_ = false;
