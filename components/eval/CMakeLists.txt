@@ -29,3 +29,12 @@ target_include_directories(rdogm_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_link_libraries(rdogm_eval PUBLIC rdogm_common rdogm_hdbscan nlohmann_json::nlohmann_json)
 target_compile_options(rdogm_eval PRIVATE ${RDOGM_WARNINGS})
 set_target_properties(rdogm_eval PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# --- dogm_eval: the offline evaluation tool (in-process DOGM, no DDS) ---
+if(TARGET rdogm_objects AND TARGET rdogm_render)
+  add_executable(dogm_eval tools/dogm_eval_main.cpp)
+  target_link_libraries(dogm_eval PRIVATE rdogm_eval rdogm_objects rdogm_dogm_core rdogm_render
+                                          rdogm_radarscenes CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_compile_options(dogm_eval PRIVATE ${RDOGM_WARNINGS})
+  target_compile_definitions(dogm_eval PRIVATE RDOGM_CONFIG_DIR="${RDOGM_CONFIG_DIR}")
+endif()

@@ -169,8 +169,8 @@ const std::vector<ObjectState>& ObjectExtractor::extract(const GridGeometry& geo
       const double age_s = det.mean_age_s;
       const double age_term = 1.0 - std::exp(-age_s / p_.score.age_tau_s);
       const double mass_term = 1.0 - std::exp(-cl.w / p_.score.mass_tau);
-      o.score = std::clamp(
-          p_.score.age_share * age_term + (1.0 - p_.score.age_share) * mass_term, 0.0, 1.0);
+      o.score = std::clamp(p_.score.age_share * age_term + (1.0 - p_.score.age_share) * mass_term,
+                           0.0, 1.0);
       candidates_.push_back(o);
       cand_details_.push_back(det);
     }
@@ -180,6 +180,13 @@ const std::vector<ObjectState>& ObjectExtractor::extract(const GridGeometry& geo
 }
 
 void ObjectExtractor::associate(std::int64_t timestamp_us) {
+  // Tracks not seen for longer than max_coast_s are gone (their ids are not reused).
+  const auto max_coast_us =
+      static_cast<std::int64_t>(std::llround(p_.tracking.max_coast_s / kUsToS));
+  tracks_.erase(
+      std::remove_if(tracks_.begin(), tracks_.end(),
+                     [&](const Track& t) { return timestamp_us - t.last_us > max_coast_us; }),
+      tracks_.end());
   // Greedy one-to-one: (cluster, track) pairs within the gate, nearest first.
   pairs_.clear();
   const double gate2 = p_.tracking.gate_m * p_.tracking.gate_m;
@@ -244,11 +251,6 @@ void ObjectExtractor::associate(std::int64_t timestamp_us) {
     objects_.push_back(o);
     details_.push_back(cand_details_[c]);
   }
-  // Drop tracks not seen for longer than max_coast_s.
-  const auto max_coast_us = static_cast<std::int64_t>(std::llround(p_.tracking.max_coast_s / kUsToS));
-  tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
-                               [&](const Track& t) { return timestamp_us - t.last_us > max_coast_us; }),
-                tracks_.end());
 }
 
 }  // namespace rdogm::dogm

@@ -160,8 +160,8 @@ void ObjectParams::validate() const {
   if (cluster.min_samples < 0) fail("cluster.min_samples", "must be >= 0");
   nonNegative("cluster.root_member_max_distance_m", cluster.root_member_max_distance_m);
   positive("cluster.distance_floor_m", cluster.distance_floor_m);
-  if (cluster.max_points != 0 && cluster.max_points < 2 * static_cast<std::size_t>(
-                                                              cluster.min_cluster_size)) {
+  if (cluster.max_points != 0 &&
+      cluster.max_points < 2 * static_cast<std::size_t>(cluster.min_cluster_size)) {
     fail("cluster.max_points", "must be 0 or >= 2 * min_cluster_size");
   }
   unit("cluster.min_membership", cluster.min_membership);

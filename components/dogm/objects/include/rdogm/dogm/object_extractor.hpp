@@ -20,24 +20,24 @@ class DogmFilter;
 
 /// Per-object detail of the last extract() (parallel to objects()): what the filters saw.
 struct ObjectDetail {
-  std::uint32_t cells = 0;          ///< distinct grid cells of the cluster
-  double mass = 0.0;                ///< summed particle weight (≈ Σ P(dyn) of its cells)
-  double mean_age_s = 0.0;          ///< weight-averaged particle age
-  double velocity_std_mps = 0.0;    ///< weighted spread of particle velocities (RMS of both axes)
-  double mean_p_dynamic = 0.0;      ///< mean P(dyn) of its cells
+  std::uint32_t cells = 0;        ///< distinct grid cells of the cluster
+  double mass = 0.0;              ///< summed particle weight (≈ Σ P(dyn) of its cells)
+  double mean_age_s = 0.0;        ///< weight-averaged particle age
+  double velocity_std_mps = 0.0;  ///< weighted spread of particle velocities (RMS of both axes)
+  double mean_p_dynamic = 0.0;    ///< mean P(dyn) of its cells
 };
 
 /// What the last extract() saw (for diagnostics and the evaluation report).
 struct ExtractionStats {
-  std::size_t dynamic_cells = 0;       ///< cells with particles whose argmax is dynamic
+  std::size_t dynamic_cells = 0;        ///< cells with particles whose argmax is dynamic
   std::size_t clustered_particles = 0;  ///< particles given to HDBSCAN*
-  std::size_t clusters = 0;            ///< clusters found
-  std::size_t dropped_small = 0;       ///< clusters below filter.min_cells / min_particles
-  std::size_t dropped_slow = 0;        ///< clusters below filter.min_speed_mps
-  std::size_t dropped_long = 0;        ///< clusters above filter.max_length_m
-  std::size_t dropped_incoherent = 0;  ///< clusters above filter.max_velocity_std_mps or below
-                                       ///< filter.min_mass / min_mean_p_dynamic
-  std::size_t new_tracks = 0;          ///< objects that got a new id this frame
+  std::size_t clusters = 0;             ///< clusters found
+  std::size_t dropped_small = 0;        ///< clusters below filter.min_cells / min_particles
+  std::size_t dropped_slow = 0;         ///< clusters below filter.min_speed_mps
+  std::size_t dropped_long = 0;         ///< clusters above filter.max_length_m
+  std::size_t dropped_incoherent = 0;   ///< clusters above filter.max_velocity_std_mps or below
+                                        ///< filter.min_mass / min_mean_p_dynamic
+  std::size_t new_tracks = 0;           ///< objects that got a new id this frame
 };
 
 class ObjectExtractor {
@@ -51,8 +51,7 @@ class ObjectExtractor {
   /// Same from the parts (tests, or a grid that is not a DogmFilter). `particles` must be sorted
   /// by cell (cellBegin/cellEnd valid) and sized for `geometry`.
   const std::vector<ObjectState>& extract(const GridGeometry& geometry, const CellGrid& cells,
-                                          const ParticleSet& particles,
-                                          std::int64_t timestamp_us);
+                                          const ParticleSet& particles, std::int64_t timestamp_us);
 
   const std::vector<ObjectState>& objects() const { return objects_; }
   const std::vector<ObjectDetail>& details() const { return details_; }

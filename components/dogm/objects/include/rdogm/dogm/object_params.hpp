@@ -15,7 +15,7 @@ namespace rdogm::dogm {
 
 /// Which cells and particles go into the clustering.
 struct ObjectCellParams {
-  double min_p_dynamic = 0.0;     ///< besides argmax = dynamic, P(dyn) must reach this
+  double min_p_dynamic = 0.0;       ///< besides argmax = dynamic, P(dyn) must reach this
   double min_cell_speed_mps = 0.0;  ///< cells whose mean particle speed is lower are left out
 };
 
@@ -33,21 +33,23 @@ struct ObjectClusterParams {
 
 /// Which clusters become objects.
 struct ObjectFilterParams {
-  int min_cells = 2;          ///< distinct grid cells of the cluster
-  int min_particles = 20;     ///< particles of the cluster
+  int min_cells = 2;           ///< distinct grid cells of the cluster
+  int min_particles = 20;      ///< particles of the cluster
   double min_speed_mps = 0.3;  ///< weighted mean particle speed of the cluster
   double max_length_m = 20.0;  ///< longer clusters are dropped (implausible)
-  double max_velocity_std_mps = 1e9;  ///< clusters with a wider particle velocity spread are dropped
-  double min_mass = 0.0;              ///< summed particle weight of the cluster
-  double min_mean_p_dynamic = 0.0;    ///< mean P(dyn) of the cluster's cells
+  double max_velocity_std_mps =
+      1e9;                          ///< clusters with a wider particle velocity spread are dropped
+  double min_mass = 0.0;            ///< summed particle weight of the cluster
+  double min_mean_p_dynamic = 0.0;  ///< mean P(dyn) of the cluster's cells
 };
 
 /// Confidence (score) from particle age and weight, see docs/objects.md:
 /// score = age_share · (1 − exp(−age / age_tau_s)) + (1 − age_share) · (1 − exp(−mass / mass_tau)).
 struct ObjectScoreParams {
-  double age_tau_s = 0.5;   ///< weighted mean particle age at which the age term is 1 − 1/e
-  double mass_tau = 5.0;    ///< summed particle weight (≈ dynamic cells) at which the mass term is 1 − 1/e
-  double age_share = 0.5;   ///< weight of the age term, in [0, 1]
+  double age_tau_s = 0.5;  ///< weighted mean particle age at which the age term is 1 − 1/e
+  double mass_tau =
+      5.0;  ///< summed particle weight (≈ dynamic cells) at which the mass term is 1 − 1/e
+  double age_share = 0.5;  ///< weight of the age term, in [0, 1]
 };
 
 /// Class rule from the track's smoothed extent and speed (first rule that matches wins):
@@ -68,10 +70,10 @@ struct ObjectClassParams {
 
 /// Frame-to-frame association (stable ids, age) and smoothing.
 struct ObjectTrackingParams {
-  double gate_m = 2.5;           ///< max distance of a cluster to a track's predicted centre
-  double max_coast_s = 0.5;      ///< a track not seen for longer is deleted
-  double extent_alpha = 0.2;     ///< EMA factor of the track's length/width/speed (class rule)
-  bool keep_max_extent = true;   ///< the class rule uses the larger of EMA and the current extent
+  double gate_m = 2.5;          ///< max distance of a cluster to a track's predicted centre
+  double max_coast_s = 0.5;     ///< a track not seen for longer is deleted
+  double extent_alpha = 0.2;    ///< EMA factor of the track's length/width/speed (class rule)
+  bool keep_max_extent = true;  ///< the class rule uses the larger of EMA and the current extent
 };
 
 struct ObjectParams {

@@ -1,0 +1,633 @@
+// dogm_eval: offline, in-process evaluation of the DOGM (or of any detector's objects.csv) over a
+// RadarScenes-layout dataset — paper Tables I and II. No DDS. See INTERFACES.md and
+// docs/evaluation.md.
+#include <CLI/CLI.hpp>
+
+#include <unistd.h>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "rdogm/dogm/dogm_filter.hpp"
+#include "rdogm/dogm/object_extractor.hpp"
+#include "rdogm/eval/evaluator.hpp"
+#include "rdogm/eval/gt_window.hpp"
+#include "rdogm/eval/matching.hpp"
+#include "rdogm/eval/metrics_json.hpp"
+#include "rdogm/eval/objects_csv.hpp"
+#include "rdogm/eval/report.hpp"
+#include "rdogm/radarscenes/dataset.hpp"
+#include "rdogm/radarscenes/format_error.hpp"
+#include "rdogm/radarscenes/sequence_reader.hpp"
+#include "rdogm/render/render.hpp"
+
+namespace fs = std::filesystem;
+using namespace rdogm;
+
+namespace {
+
+/// A refused input: one line on stderr, exit 2.
+struct InputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+std::string configDir() {
+  if (const char* env = std::getenv("RDOGM_CONFIG_DIR"); env != nullptr && *env != '\0') return env;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path candidate = exe.parent_path().parent_path().parent_path() / "config";
+    if (fs::is_regular_file(candidate / "dogm.yaml", ec)) return candidate.string();
+  }
+  return RDOGM_CONFIG_DIR;
+}
+
+struct Options {
+  std::string dataset;
+  std::vector<std::string> sequences;
+  std::string split = "validation";
+  std::string mode;  // empty: the config's
+  std::string config;
+  std::string objects_config;
+  std::string reader_config;
+  std::string out;
+  std::string predictions;
+  std::vector<std::string> compare;
+  bool render = false;
+  int render_every = 10;
+  double render_crop_m = 0.0;
+  int render_ppc = 2;
+  double gt_window_s = 0.5;
+  std::uint64_t seed = 1;
+  bool quiet = false;
+  bool details = false;
+};
+
+/// Unmatched predictions split by cause (Table I matching), and the class confusion of matches.
+struct Diagnostics {
+  std::size_t unmatched = 0;
+  std::size_t fragments = 0;  ///< within frag_radius of a gt already matched to another object
+  std::size_t near_unmatched_gt = 0;  ///< within frag_radius of a gt that is not matched
+  std::size_t false_dynamic = 0;      ///< no gt near: static structure / clutter made dynamic
+  std::size_t frames_with_gt = 0;
+  std::size_t frames_multi_pred_per_gt = 0;
+  std::size_t matched = 0;
+  std::size_t matched_class_correct = 0;
+  long long confusion[kNumObjectClasses][kNumObjectClasses] = {};  ///< [gt][pred]
+  double sum_clusters = 0.0, sum_clustered_particles = 0.0, sum_dynamic_cells = 0.0;
+  std::size_t extraction_frames = 0;
+  std::vector<double> extract_ms;
+};
+
+constexpr double kFragmentRadiusM = 6.0;  ///< "near a gt" radius for the cause split (report)
+
+void diagnose(const eval::EvalFrame& f, double gate_m, Diagnostics& d) {
+  const auto matches = eval::greedyCentreMatching(f.gt, f.predictions, gate_m);
+  std::vector<char> pred_matched(f.predictions.size(), 0), gt_matched(f.gt.size(), 0);
+  for (const auto& m : matches) {
+    pred_matched[m.pred] = 1;
+    gt_matched[m.gt] = 1;
+    const int g = static_cast<int>(f.gt[m.gt].cls), p = static_cast<int>(f.predictions[m.pred].cls);
+    ++d.confusion[g][p];
+    ++d.matched;
+    if (g == p) ++d.matched_class_correct;
+  }
+  if (!f.gt.empty()) ++d.frames_with_gt;
+  bool multi = false;
+  for (std::size_t k = 0; k < f.predictions.size(); ++k) {
+    if (pred_matched[k]) continue;
+    ++d.unmatched;
+    const ObjectState& o = f.predictions[k];
+    double best = 1e300;
+    std::size_t bi = 0;
+    for (std::size_t g = 0; g < f.gt.size(); ++g) {
+      const double dd = std::hypot(o.x_m - f.gt[g].x_m, o.y_m - f.gt[g].y_m);
+      if (dd < best) {
+        best = dd;
+        bi = g;
+      }
+    }
+    if (best < kFragmentRadiusM) {
+      if (gt_matched[bi]) {
+        ++d.fragments;
+        multi = true;
+      } else {
+        ++d.near_unmatched_gt;
+      }
+    } else {
+      ++d.false_dynamic;
+    }
+  }
+  if (multi) ++d.frames_multi_pred_per_gt;
+}
+
+std::string fmt(double v, int prec = 3) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(prec);
+  s << v;
+  return s.str();
+}
+
+nlohmann::ordered_json diagnosticsJson(const Diagnostics& d) {
+  nlohmann::ordered_json j;
+  j["unmatched_predictions"] = d.unmatched;
+  j["fragments"] = d.fragments;
+  j["near_unmatched_gt"] = d.near_unmatched_gt;
+  j["false_dynamic"] = d.false_dynamic;
+  j["matched"] = d.matched;
+  j["matched_class_correct"] = d.matched_class_correct;
+  nlohmann::ordered_json conf = nlohmann::ordered_json::object();
+  for (int g = 0; g < kNumObjectClasses; ++g) {
+    nlohmann::ordered_json row = nlohmann::ordered_json::object();
+    for (int p = 0; p < kNumObjectClasses; ++p) {
+      row[objectClassName(static_cast<ObjectClass>(p))] = d.confusion[g][p];
+    }
+    conf[objectClassName(static_cast<ObjectClass>(g))] = row;
+  }
+  j["confusion_gt_by_pred"] = conf;
+  const double nf = d.extraction_frames ? static_cast<double>(d.extraction_frames) : 1.0;
+  j["mean_clusters"] = d.sum_clusters / nf;
+  j["mean_clustered_particles"] = d.sum_clustered_particles / nf;
+  j["mean_dynamic_cells"] = d.sum_dynamic_cells / nf;
+  j["extract_median_ms"] = eval::percentileLinear(d.extract_ms, 50.0);
+  return j;
+}
+
+std::vector<std::string> diagnosticsNotes(const Diagnostics& d, bool predictions_mode) {
+  std::vector<std::string> n;
+  const double u = d.unmatched ? static_cast<double>(d.unmatched) : 1.0;
+  n.push_back(
+      "Unmatched predictions (Table I): " + std::to_string(d.unmatched) + "; fragments (within " +
+      fmt(kFragmentRadiusM, 0) +
+      " m of a ground-truth object already matched to another prediction): " +
+      std::to_string(d.fragments) + " (" + fmt(100.0 * d.fragments / u, 1) +
+      " %); near an unmatched ground truth (centre error ≥ 2 m): " +
+      std::to_string(d.near_unmatched_gt) + " (" + fmt(100.0 * d.near_unmatched_gt / u, 1) +
+      " %); no ground truth within " + fmt(kFragmentRadiusM, 0) +
+      " m (false dynamic cells: static structure or clutter): " + std::to_string(d.false_dynamic) +
+      " (" + fmt(100.0 * d.false_dynamic / u, 1) + " %).");
+  if (d.matched) {
+    n.push_back("Class of Table I matches correct: " + std::to_string(d.matched_class_correct) +
+                " / " + std::to_string(d.matched) + " (" +
+                fmt(100.0 * d.matched_class_correct / d.matched, 1) +
+                " %); a wrong class is a false positive in Table II.");
+  }
+  std::string conf =
+      "Class confusion of Table I matches (rows ground truth, columns predicted; car, "
+      "large_vehicle, two_wheeler, pedestrian, pedestrian_group): ";
+  for (int g = 0; g < kNumObjectClasses; ++g) {
+    conf += std::string(g ? "; " : "") + objectClassName(static_cast<ObjectClass>(g)) + " [";
+    for (int p = 0; p < kNumObjectClasses; ++p) {
+      conf += (p ? " " : "") + std::to_string(d.confusion[g][p]);
+    }
+    conf += "]";
+  }
+  n.push_back(conf + ".");
+  if (!predictions_mode && d.extraction_frames) {
+    const double nf = static_cast<double>(d.extraction_frames);
+    n.push_back("Per frame on average: " + fmt(d.sum_dynamic_cells / nf, 1) +
+                " dynamic cells with particles, " + fmt(d.sum_clustered_particles / nf, 0) +
+                " particles clustered, " + fmt(d.sum_clusters / nf, 2) +
+                " HDBSCAN* clusters; extraction median " +
+                fmt(eval::percentileLinear(d.extract_ms, 50.0), 2) + " ms.");
+  }
+  return n;
+}
+
+/// The output directory's staging area: everything is written here and moved into place at the
+/// end; on failure it is removed, so no partial output (and no metrics.json) is left.
+class Staging {
+ public:
+  explicit Staging(const fs::path& out) : out_(out) {
+    fs::create_directories(out_);
+    dir_ = out_ / (".dogm_eval.tmp." + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  ~Staging() {
+    std::error_code ec;
+    if (!committed_) fs::remove_all(dir_, ec);
+  }
+  fs::path path(const std::string& name) const { return dir_ / name; }
+  /// Moves the staged files into OUT_DIR, metrics.json last.
+  void commit() {
+    std::vector<fs::path> items;
+    for (const auto& e : fs::directory_iterator(dir_)) items.push_back(e.path());
+    std::sort(items.begin(), items.end(), [](const fs::path& a, const fs::path& b) {
+      const bool am = a.filename() == "metrics.json", bm = b.filename() == "metrics.json";
+      return am != bm ? bm : a < b;
+    });
+    for (const fs::path& p : items) {
+      const fs::path dst = out_ / p.filename();
+      if (fs::is_directory(p)) fs::remove_all(dst);
+      fs::rename(p, dst);
+    }
+    fs::remove_all(dir_);
+    committed_ = true;
+  }
+
+ private:
+  fs::path out_, dir_;
+  bool committed_ = false;
+};
+
+int run(const Options& opt) {
+  if (opt.render_every < 1) throw InputError("--render-every must be >= 1");
+  if (!(opt.gt_window_s > 0.0) || !std::isfinite(opt.gt_window_s)) {
+    throw InputError("--gt-window must be a number > 0");
+  }
+  if (opt.render_ppc < 1) throw InputError("--render-scale must be >= 1");
+  const std::string cfg_dir = configDir();
+  const bool predictions_mode = !opt.predictions.empty();
+
+  dogm::DogmParams params =
+      dogm::DogmParams::fromYamlFile(opt.config.empty() ? cfg_dir + "/dogm.yaml" : opt.config);
+  if (opt.mode == "radar_centric") {
+    params.applyMode(dogm::Mode::kRadarCentric);
+  } else if (opt.mode == "hsbof_rs") {
+    params.applyMode(dogm::Mode::kHsbofRs);
+  } else if (!opt.mode.empty()) {
+    throw InputError("--mode must be radar_centric or hsbof_rs (got '" + opt.mode + "')");
+  }
+  params.validate();
+  const dogm::ObjectParams oparams = dogm::ObjectParams::fromYamlFile(
+      opt.objects_config.empty() ? cfg_dir + "/objects.yaml" : opt.objects_config);
+  const radarscenes::ReaderOptions ropts = radarscenes::ReaderOptions::fromYaml(
+      opt.reader_config.empty() ? cfg_dir + "/sim/radarscenes_reader.yaml" : opt.reader_config);
+
+  if (!fs::is_directory(opt.dataset))
+    throw InputError("--dataset: not a directory: " + opt.dataset);
+  const radarscenes::Dataset ds = radarscenes::Dataset::open(opt.dataset, ropts);
+  std::vector<std::string> seqs;
+  if (opt.sequences.empty()) {
+    if (opt.split != "validation" && opt.split != "train" && opt.split != "all") {
+      throw InputError("--split must be validation, train or all (got '" + opt.split + "')");
+    }
+    seqs = ds.sequenceNames(opt.split);
+    if (seqs.empty()) throw InputError("--split " + opt.split + ": no sequences in the dataset");
+  } else {
+    for (const std::string& s : opt.sequences) {
+      if (!fs::is_directory(ds.sequenceDir(s)))
+        throw InputError("--sequence: no such sequence: " + s);
+    }
+    seqs = opt.sequences;
+  }
+
+  // Predictions to score (--predictions), grouped by (sequence, timestamp).
+  std::map<std::pair<std::string, std::int64_t>, std::vector<ObjectState>> given;
+  if (predictions_mode) given = eval::groupObjectsByFrame(eval::readObjectsCsv(opt.predictions));
+
+  std::vector<eval::ReportRun> compare_runs;
+  for (const std::string& c : opt.compare) {
+    try {
+      compare_runs.push_back(eval::ReportRun{"", eval::readMetricsJson(c)});
+    } catch (const std::exception& e) {
+      throw InputError(std::string("--compare: ") + e.what());
+    }
+  }
+
+  Staging stage(opt.out);
+  std::ofstream objects_out(stage.path("objects.csv"));
+  if (!objects_out) throw std::runtime_error(opt.out + ": cannot write objects.csv");
+  eval::ObjectsCsvWriter objects_csv(objects_out);
+  if (opt.render) fs::create_directories(stage.path("frames"));
+  std::ofstream details_out, gt_details_out, frame_details_out;
+  if (opt.details) {
+    frame_details_out.open(stage.path("frame_details.csv"));
+    frame_details_out
+        << "sequence,timestamp_us,particles,dynamic_cells,clustered_particles,clusters,"
+           "dropped_small,dropped_slow,dropped_long,dropped_incoherent,objects,gt\n";
+    gt_details_out.open(stage.path("gt_details.csv"));
+    gt_details_out
+        << "sequence,timestamp_us,track_id,class,x,y,vx,vy,nearest_pred_m,pred_vx,pred_vy,"
+           "cells_1m,dynamic_cells_1m,static_cells_1m,free_cells_1m,unknown_cells_1m,"
+           "particles_1m\n";
+  }
+  if (opt.details && !predictions_mode) {
+    details_out.open(stage.path("objects_details.csv"));
+    details_out << "sequence,timestamp_us,object_id,class,score,speed_mps,length,width,"
+                   "num_particles,cells,mass,mean_age_s,velocity_std_mps,mean_p_dynamic,"
+                   "nearest_gt_m\n";
+  }
+
+  eval::Evaluator evaluator;
+  eval::Metrics metrics;
+  Diagnostics diag;
+  bool any_points_gt = false, any_file_gt = false;
+  const double grid_size_m = params.grid.size_m;
+  render::RenderOptions ropt;
+  ropt.crop_half_size_m = opt.render_crop_m;
+  ropt.pixels_per_cell = opt.render_ppc;
+  render::Image image;
+  GridSnapshot snap;
+  std::vector<render::GtBox> gt_boxes;
+  const auto wall0 = std::chrono::steady_clock::now();
+
+  for (const std::string& seq : seqs) {
+    radarscenes::SequenceReader reader = radarscenes::SequenceReader::open(ds, seq);
+    const std::size_t total = reader.scanTimestamps().size();
+    // Ground truth: objects_gt.csv where present.
+    const fs::path gt_path = fs::path(ds.sequenceDir(seq)) / "objects_gt.csv";
+    const bool have_gt_file = fs::is_regular_file(gt_path);
+    std::map<std::int64_t, std::vector<eval::GtObject>> gt_by_t;
+    if (have_gt_file) {
+      any_file_gt = true;
+      for (const eval::GtRow& r : eval::readObjectsGtCsv(gt_path.string())) {
+        if (r.evaluable) gt_by_t[r.timestamp_us].push_back(r.gt);
+      }
+    } else {
+      any_points_gt = true;
+    }
+    eval::GtWindowConfig wcfg;
+    wcfg.window_s = opt.gt_window_s;
+    eval::GtWindow window(wcfg);
+    dogm::DogmFilter filter(params, opt.seed);
+    dogm::ObjectExtractor extractor(oparams);
+    radarscenes::ScanRecord rec;
+    std::vector<eval::LabelledPoint> pts;
+    eval::EvalFrame frame;
+    std::size_t frames = 0;
+    auto last_progress = std::chrono::steady_clock::now();
+    const auto seq_start = last_progress;
+    const std::vector<ObjectState> no_objects;
+
+    while (reader.next(rec)) {
+      const std::int64_t t = rec.scan.timestamp_us;
+      pts.resize(rec.labels.size());
+      for (std::size_t k = 0; k < rec.labels.size(); ++k) {
+        pts[k].track_id = rec.labels[k].track_id;
+        pts[k].label_id = rec.labels[k].label_id;
+        pts[k].x_m = rec.labels[k].x_seq_m;
+        pts[k].y_m = rec.labels[k].y_seq_m;
+      }
+      window.addScan(t, pts);
+      frame.sequence = seq;
+      frame.timestamp_us = t;
+      eval::GridBounds bounds;
+      if (!predictions_mode) {
+        const auto c0 = std::chrono::steady_clock::now();
+        filter.update(rec.scan);
+        const auto c1 = std::chrono::steady_clock::now();
+        frame.predictions = extractor.extract(filter, t);
+        const auto c2 = std::chrono::steady_clock::now();
+        const double cycle_ms = std::chrono::duration<double, std::milli>(c2 - c0).count();
+        evaluator.addCycleTimeMs(cycle_ms);
+        diag.extract_ms.push_back(std::chrono::duration<double, std::milli>(c2 - c1).count());
+        const auto& st = extractor.lastStats();
+        diag.sum_clusters += static_cast<double>(st.clusters);
+        diag.sum_clustered_particles += static_cast<double>(st.clustered_particles);
+        diag.sum_dynamic_cells += static_cast<double>(st.dynamic_cells);
+        ++diag.extraction_frames;
+        frame.num_particles = static_cast<double>(filter.numParticles());
+        const dogm::GridGeometry& g = filter.geometry();
+        bounds =
+            eval::GridBounds{g.origin_x_m, g.origin_y_m, g.origin_x_m + g.width * g.resolution_m,
+                             g.origin_y_m + g.height * g.resolution_m};
+      } else {
+        const auto it = given.find({seq, t});
+        frame.predictions = it == given.end() ? no_objects : it->second;
+        frame.num_particles = 0.0;
+        bounds = eval::GridBounds::centredOn(rec.scan.ego.x_m, rec.scan.ego.y_m, grid_size_m,
+                                             grid_size_m);
+      }
+      if (have_gt_file) {
+        const auto it = gt_by_t.find(t);
+        frame.gt = it == gt_by_t.end() ? std::vector<eval::GtObject>{}
+                                       : eval::countedObjects(it->second, window, bounds);
+      } else {
+        frame.gt = window.objectsFromPoints(bounds);
+      }
+      evaluator.addFrame(frame);
+      diagnose(frame, 2.0, diag);
+      objects_csv.write(seq, t, frame.predictions);
+      if (frame_details_out.is_open() && !predictions_mode) {
+        const auto& st = extractor.lastStats();
+        frame_details_out << seq << ',' << t << ',' << filter.numParticles() << ','
+                          << st.dynamic_cells << ',' << st.clustered_particles << ',' << st.clusters
+                          << ',' << st.dropped_small << ',' << st.dropped_slow << ','
+                          << st.dropped_long << ',' << st.dropped_incoherent << ','
+                          << frame.predictions.size() << ',' << frame.gt.size() << '\n';
+      }
+      if (gt_details_out.is_open()) {
+        for (const auto& g : frame.gt) {
+          double best = 1e9, pvx = 0.0, pvy = 0.0;
+          for (const auto& o : frame.predictions) {
+            const double d = std::hypot(o.x_m - g.x_m, o.y_m - g.y_m);
+            if (d < best) {
+              best = d;
+              pvx = o.vx_mps;
+              pvy = o.vy_mps;
+            }
+          }
+          gt_details_out << seq << ',' << t << ',' << g.track_id << ',' << objectClassName(g.cls)
+                         << ',' << g.x_m << ',' << g.y_m << ',' << g.vx_mps << ',' << g.vy_mps
+                         << ',' << best << ',' << pvx << ',' << pvy;
+          // Grid state around the object's centre (1 m radius): which state dominates there.
+          int counts[4] = {0, 0, 0, 0}, ncell = 0;
+          std::size_t npart = 0;
+          if (!predictions_mode) {
+            const dogm::GridGeometry& geo = filter.geometry();
+            constexpr double kR = 1.0;
+            const int rc = static_cast<int>(std::ceil(kR / geo.resolution_m));
+            const int c0 = geo.colOf(g.x_m), r0 = geo.rowOf(g.y_m);
+            for (int dr = -rc; dr <= rc; ++dr) {
+              for (int dc = -rc; dc <= rc; ++dc) {
+                if (!geo.inside(c0 + dc, r0 + dr)) continue;
+                if (std::hypot(dc, dr) * geo.resolution_m > kR) continue;
+                const int ci = (r0 + dr) * geo.width + (c0 + dc);
+                ++ncell;
+                ++counts[filter.cells().argmax(ci)];
+                npart += filter.particles().cellCount(ci);
+              }
+            }
+          }
+          gt_details_out << ',' << ncell << ',' << counts[dogm::kD] << ',' << counts[dogm::kS]
+                         << ',' << counts[dogm::kF] << ',' << counts[dogm::kU] << ',' << npart
+                         << '\n';
+        }
+      }
+      if (details_out.is_open()) {
+        const auto& det = extractor.details();
+        for (std::size_t k = 0; k < frame.predictions.size() && k < det.size(); ++k) {
+          const ObjectState& o = frame.predictions[k];
+          double best = 1e9;
+          for (const auto& g : frame.gt)
+            best = std::min(best, std::hypot(o.x_m - g.x_m, o.y_m - g.y_m));
+          details_out << seq << ',' << t << ',' << o.id << ',' << objectClassName(o.cls) << ','
+                      << o.score << ',' << std::hypot(o.vx_mps, o.vy_mps) << ',' << o.length_m
+                      << ',' << o.width_m << ',' << o.num_particles << ',' << det[k].cells << ','
+                      << det[k].mass << ',' << det[k].mean_age_s << ',' << det[k].velocity_std_mps
+                      << ',' << det[k].mean_p_dynamic << ',' << best << '\n';
+        }
+      }
+
+      if (opt.render && !predictions_mode &&
+          frames % static_cast<std::size_t>(opt.render_every) == 0) {
+        filter.snapshot(snap);
+        gt_boxes.clear();
+        for (const eval::GtObject& g : frame.gt) {
+          gt_boxes.push_back(render::GtBox{g.x_m, g.y_m, g.length_m, g.width_m, g.yaw_rad, g.cls});
+        }
+        render::renderFrame(snap, frame.predictions, gt_boxes, ropt, image);
+        char name[96];
+        std::snprintf(name, sizeof name, "%s_%06zu.png", seq.c_str(), frames);
+        render::writePng(image, stage.path("frames/" + std::string(name)).string());
+      }
+      ++frames;
+      const auto now = std::chrono::steady_clock::now();
+      if (!opt.quiet && std::chrono::duration<double>(now - last_progress).count() >= 2.0) {
+        last_progress = now;
+        const double el = std::chrono::duration<double>(now - seq_start).count();
+        std::fprintf(stderr, "dogm_eval: %s frame %zu/%zu (%.0f frames/s)\n", seq.c_str(), frames,
+                     total, el > 0 ? frames / el : 0.0);
+      }
+    }
+    const radarscenes::ReadStats& rs = reader.stats();
+    metrics.input.scans += rs.scans;
+    metrics.input.detections += rs.detections;
+    metrics.input.skipped_nonfinite += rs.nonfinite;
+    metrics.input.skipped_unknown_sensor += rs.unknown_sensor;
+    metrics.input.skipped_empty_scan += rs.empty_scan;
+    metrics.input.skipped_time_backwards += rs.time_backwards;
+    metrics.input.skipped_decimated += rs.decimated;
+    if (!opt.quiet) {
+      const double el =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - seq_start).count();
+      std::fprintf(stderr, "dogm_eval: %s done, %zu frames (%.0f frames/s); %s\n", seq.c_str(),
+                   frames, el > 0 ? frames / el : 0.0, rs.summary().c_str());
+    }
+  }
+  objects_out.flush();
+  if (!objects_out) throw std::runtime_error(opt.out + ": write error on objects.csv");
+  objects_out.close();
+  if (details_out.is_open()) details_out.close();
+  if (gt_details_out.is_open()) gt_details_out.close();
+  if (frame_details_out.is_open()) frame_details_out.close();
+
+  const eval::Metrics m = [&] {
+    eval::Metrics r = evaluator.metrics();
+    r.mode = predictions_mode ? "predictions" : dogm::modeName(params.mode);
+    r.input = metrics.input;
+    return r;
+  }();
+  eval::ReportContext ctx;
+  ctx.title = "dogm_eval report";
+  ctx.dataset = opt.dataset;
+  if (any_file_gt && !any_points_gt) {
+    ctx.gt_source = "objects_gt.csv (exact simulated objects)";
+    ctx.centre_definition = "the exact simulated object centre (box centre), simulated velocity";
+  } else {
+    ctx.gt_source = any_file_gt ? "objects_gt.csv where present, else point labels"
+                                : "point labels (track_id groups in the frame's window)";
+    ctx.centre_definition =
+        "mean of the track's labelled points in the window; velocity = least-squares slope of "
+        "their positions over time (unknown below 0.1 s span); box by the RadarGNN rule";
+  }
+  ctx.gt_window_s = opt.gt_window_s;
+  {
+    std::ostringstream g;
+    g << params.grid.size_m << " m × " << params.grid.size_m << " m at " << params.grid.resolution_m
+      << " m, centred on the ego vehicle (world-axis aligned)";
+    ctx.grid_description = g.str();
+  }
+  ctx.score_definition =
+      predictions_mode
+          ? "the score column of the predictions file"
+          : "s·(1 − exp(−age/τ_age)) + (1 − s)·(1 − exp(−mass/τ_mass)), age = weight-averaged "
+            "particle age, mass = summed particle weight of the cluster (s = " +
+                fmt(oparams.score.age_share, 2) + ", τ_age = " + fmt(oparams.score.age_tau_s, 2) +
+                " s, τ_mass = " + fmt(oparams.score.mass_tau, 2) + ")";
+  if (!predictions_mode) {
+    ctx.notes.push_back(std::string("Mode ") + dogm::modeName(params.mode) + ", seed " +
+                        std::to_string(opt.seed) + "; a frame is one radar scan; objects are " +
+                        "extracted after every scan (HDBSCAN* over the particles of cells whose "
+                        "most probable state is dynamic).");
+  }
+  for (const std::string& s : diagnosticsNotes(diag, predictions_mode)) ctx.notes.push_back(s);
+  std::vector<eval::ReportRun> runs{eval::ReportRun{"", m}};
+  for (auto& r : compare_runs) runs.push_back(r);
+  eval::writeReport(stage.path("report.md").string(), runs, ctx);
+  {
+    nlohmann::ordered_json dj = diagnosticsJson(diag);
+    eval::writeFileAtomically(stage.path("diagnostics.json").string(), dj.dump(2) + "\n");
+  }
+  eval::writeMetricsJson(m, stage.path("metrics.json").string());
+  stage.commit();
+  if (!opt.quiet) {
+    const double el =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    std::fprintf(stderr,
+                 "dogm_eval: %s: %lld frames in %.1f s; recall %.3f precision %.3f dx %.2f m "
+                 "dv %.2f m/s particles %.0f mAP %.3f -> %s\n",
+                 m.mode.c_str(), static_cast<long long>(m.frames), el, m.table1.recall,
+                 m.table1.precision, m.table1.dx_m, m.table1.dv_mps, m.table1.mean_particles,
+                 m.table2.map, opt.out.c_str());
+  }
+  return 0;
+}
+
+std::string oneLine(std::string s) {
+  for (char& c : s) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  CLI::App app{"dogm_eval: offline evaluation of the radar-centric DOGM (paper Tables I and II)"};
+  app.add_option("--dataset", opt.dataset, "RadarScenes-layout dataset directory")->required();
+  app.add_option("--sequence", opt.sequences,
+                 "sequence to evaluate (repeatable); default: --split");
+  app.add_option("--split", opt.split, "validation | train | all (when no --sequence)");
+  app.add_option("--mode", opt.mode, "radar_centric | hsbof_rs (default: the config's mode)");
+  app.add_option("--config", opt.config, "DOGM config (default config/dogm.yaml)");
+  app.add_option("--objects-config", opt.objects_config,
+                 "object extraction config (default config/objects.yaml)");
+  app.add_option("--reader-config", opt.reader_config,
+                 "reader options (default config/sim/radarscenes_reader.yaml)");
+  app.add_option("--out", opt.out, "output directory")->required();
+  app.add_option("--predictions", opt.predictions,
+                 "score this objects.csv instead of running the DOGM");
+  app.add_option("--gt-window", opt.gt_window_s, "ground-truth window in seconds (default 0.5)");
+  app.add_option("--seed", opt.seed, "DOGM random seed (default 1)");
+  app.add_flag("--render", opt.render, "write frames/*.png");
+  app.add_option("--render-every", opt.render_every, "render every k-th frame (default 10)");
+  app.add_option("--render-crop", opt.render_crop_m,
+                 "render only this half size (m) around the ego (default 0: whole grid)");
+  app.add_option("--render-scale", opt.render_ppc, "pixels per cell (default 2)");
+  app.add_option("--compare", opt.compare,
+                 "metrics.json of another run to show beside this one in report.md (repeatable)");
+  app.add_flag("--quiet", opt.quiet, "no progress lines");
+  app.add_flag("--details", opt.details,
+               "also write objects_details.csv (per-object cluster features, nearest gt)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "dogm_eval: %s\n", oneLine(e.what()).c_str());
+    return 2;
+  }
+  try {
+    return run(opt);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dogm_eval: %s\n", oneLine(e.what()).c_str());
+    return 2;
+  }
+}

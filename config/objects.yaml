@@ -1,0 +1,44 @@
+# Object extraction from the dynamic grid (rdogm::dogm::ObjectParams::fromYamlFile).
+# HDBSCAN* over the particles of the dynamic cells; see docs/objects.md. SI units: m, s, m/s.
+# Unknown keys and bad values are refused, naming the key.
+
+cells:
+  min_p_dynamic: 0.0        # besides argmax = dynamic, P(dyn) must reach this
+  min_cell_speed_mps: 0.0   # cells whose weighted mean particle speed is lower are left out
+
+cluster:                    # rdogm::cluster::HdbscanParams (docs/evaluation_metrics.md)
+  min_cluster_size: 20      # particles
+  min_samples: 10           # k of the core distance (counting the point itself)
+  selection: eom            # eom (excess of mass) | leaf
+  allow_single_cluster: true        # one object in view must not become noise
+  root_member_max_distance_m: 1.0   # about the largest particle spacing inside one object
+  distance_floor_m: 0.2             # one cell: resampled duplicate particles stay finite
+  max_points: 6000                  # subsample above this many particles (0: never)
+  min_membership: 0.0               # drop particles with a lower HDBSCAN* membership probability
+
+filter:
+  min_cells: 2              # distinct grid cells of a cluster
+  min_particles: 20         # particles of a cluster
+  min_speed_mps: 0.3        # weighted mean particle speed of a cluster
+  max_length_m: 20.0        # longer clusters are implausible (merged structure)
+
+score:                      # score = s·(1 − exp(−age/age_tau_s)) + (1 − s)·(1 − exp(−mass/mass_tau))
+  age_tau_s: 0.5            # weighted mean particle age
+  mass_tau: 5.0             # summed particle weight (sum of the cells' P(dyn))
+  age_share: 0.5            # s
+
+classes:                    # first matching rule wins (docs/objects.md)
+  large_min_length_m: 6.0           # 1. length >= this → large_vehicle
+  pedestrian_max_speed_mps: 2.2     # 2. speed < this and length < pedestrian_max_length_m → pedestrian
+  pedestrian_max_length_m: 1.0
+  group_max_speed_mps: 2.2          # 3. speed < this and length < group_max_length_m → pedestrian_group
+  group_max_length_m: 3.0
+  two_wheeler_max_length_m: 2.6     # 4. length < this and width < two_wheeler_max_width_m → two_wheeler
+  two_wheeler_max_width_m: 1.2
+                                    # 5. otherwise car
+
+tracking:
+  gate_m: 2.5               # cluster ↔ predicted track centre association gate
+  max_coast_s: 0.5          # tracks unseen for longer are deleted (their id is not reused)
+  extent_alpha: 0.2         # EMA factor of the track's length, width and speed (class rule)
+  keep_max_extent: true     # class rule uses max(EMA, current extent)

@@ -1,0 +1,210 @@
+// ObjectExtractor on hand-made particle blobs: centres, velocities, ids over time, class rule,
+// score range, config refusal.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <random>
+
+#include "rdogm/dogm/object_classifier.hpp"
+#include "rdogm/dogm/object_extractor.hpp"
+
+namespace rdogm::dogm {
+namespace {
+
+constexpr double kRes = 0.2;
+constexpr int kCells = 200;  // 40 m x 40 m
+
+struct Blob {
+  double cx, cy, length, width, vx, vy;
+};
+
+// A grid with the blobs' cells dynamic (P(dyn) = 0.9) and `per_cell` particles in each, velocity
+// (vx, vy) + N(0, 0.2) per axis, weights summing to the cell's P(dyn).
+class Scene {
+ public:
+  Scene() {
+    geom.width = kCells;
+    geom.height = kCells;
+    geom.resolution_m = kRes;
+    geom.origin_x_m = -20.0;
+    geom.origin_y_m = -20.0;
+    cells.resize(kCells, kCells);
+  }
+  void build(const std::vector<Blob>& blobs, std::int64_t t_us, std::int64_t birth_us,
+             unsigned seed = 7, int per_cell = 8) {
+    cells.fillUnknown();
+    particles.resetIndex(kCells * kCells);
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::normal_distribution<double> nv(0.0, 0.2);
+    for (const Blob& b : blobs) {
+      const int c0 = geom.colOf(b.cx - b.length / 2), c1 = geom.colOf(b.cx + b.length / 2 - 1e-9);
+      const int r0 = geom.rowOf(b.cy - b.width / 2), r1 = geom.rowOf(b.cy + b.width / 2 - 1e-9);
+      for (int r = r0; r <= r1; ++r) {
+        for (int c = c0; c <= c1; ++c) {
+          const int i = r * kCells + c;
+          cells.p_unknown[i] = 0.05f;
+          cells.p_free[i] = 0.0f;
+          cells.p_static[i] = 0.05f;
+          cells.p_dynamic[i] = 0.9f;
+          for (int k = 0; k < per_cell; ++k) {
+            const double x = geom.origin_x_m + (c + u(rng)) * kRes;
+            const double y = geom.origin_y_m + (r + u(rng)) * kRes;
+            particles.push(x, y, static_cast<float>(b.vx + nv(rng)),
+                           static_cast<float>(b.vy + nv(rng)), 0.9f / per_cell, birth_us, i);
+          }
+        }
+      }
+    }
+    particles.sortByCell();
+    (void)t_us;
+  }
+  GridGeometry geom;
+  CellGrid cells;
+  ParticleSet particles;
+};
+
+ObjectParams testParams() {
+  ObjectParams p = ObjectParams::fromYamlFile(std::string(RDOGM_CONFIG_DIR) + "/objects.yaml");
+  return p;
+}
+
+const ObjectState* nearest(const std::vector<ObjectState>& objs, double x, double y) {
+  const ObjectState* best = nullptr;
+  double bd = 1e300;
+  for (const auto& o : objs) {
+    const double d = std::hypot(o.x_m - x, o.y_m - y);
+    if (d < bd) {
+      bd = d;
+      best = &o;
+    }
+  }
+  return best;
+}
+
+TEST(ObjectExtractor, TwoBlobsGiveTwoObjectsWithTheirCentresAndVelocities) {
+  Scene s;
+  const Blob car{3.0, 3.0, 4.0, 1.6, 8.0, 0.0};
+  const Blob ped{-6.0, -4.0, 0.6, 0.6, 0.0, -1.4};
+  s.build({car, ped}, 1'000'000, 0);
+  ObjectExtractor ex(testParams());
+  const auto& objs = ex.extract(s.geom, s.cells, s.particles, 1'000'000);
+  ASSERT_EQ(objs.size(), 2u);
+  for (const Blob& b : {car, ped}) {
+    const ObjectState* o = nearest(objs, b.cx, b.cy);
+    ASSERT_NE(o, nullptr);
+    EXPECT_NEAR(o->x_m, b.cx, 0.1);  // centre within half a cell
+    EXPECT_NEAR(o->y_m, b.cy, 0.1);
+    EXPECT_NEAR(o->vx_mps, b.vx, 0.1);  // weighted mean of N(v, 0.2) particles
+    EXPECT_NEAR(o->vy_mps, b.vy, 0.1);
+    EXPECT_NEAR(o->length_m, std::max(b.length, b.width), kRes + 1e-9);  // box of its cells
+    EXPECT_NEAR(o->width_m, std::min(b.length, b.width), kRes + 1e-9);
+    EXPECT_GE(o->score, 0.0);
+    EXPECT_LE(o->score, 1.0);
+    EXPECT_GT(o->num_particles, 0u);
+  }
+  const ObjectState* c = nearest(objs, car.cx, car.cy);
+  EXPECT_NEAR(std::cos(c->yaw_rad), 1.0, 1e-6);  // length axis along x, turned with the motion
+  EXPECT_EQ(c->cls, ObjectClass::kCar);
+  EXPECT_EQ(nearest(objs, ped.cx, ped.cy)->cls, ObjectClass::kPedestrian);
+  EXPECT_NE(objs[0].id, objs[1].id);
+}
+
+TEST(ObjectExtractor, IdsAreStableOverTenFramesAndAgeIncreases) {
+  Scene s;
+  ObjectExtractor ex(testParams());
+  constexpr std::int64_t kDtUs = 50'000;  // 20 Hz
+  constexpr double kVx = 6.0, kVy = 2.0;
+  std::uint32_t id = 0;
+  double last_age = -1.0;
+  for (int k = 0; k < 10; ++k) {
+    const std::int64_t t = 1'000'000 + k * kDtUs;
+    const double dt_s = k * kDtUs * 1e-6;
+    s.build({{-5.0 + kVx * dt_s, -2.0 + kVy * dt_s, 3.0, 1.4, kVx, kVy}}, t, 1'000'000, 100 + k);
+    const auto& objs = ex.extract(s.geom, s.cells, s.particles, t);
+    ASSERT_EQ(objs.size(), 1u) << "frame " << k;
+    if (k == 0) id = objs[0].id;
+    EXPECT_EQ(objs[0].id, id) << "frame " << k;
+    EXPECT_NEAR(objs[0].age_s, dt_s, 1e-9);
+    EXPECT_GT(objs[0].age_s, last_age);
+    last_age = objs[0].age_s;
+  }
+  // Gone for longer than max_coast_s, then back: a new id.
+  const std::int64_t t_back = 1'000'000 + 9 * kDtUs + 2'000'000;
+  s.build({{10.0, 5.0, 3.0, 1.4, kVx, kVy}}, t_back, t_back);
+  const auto& objs = ex.extract(s.geom, s.cells, s.particles, t_back);
+  ASSERT_EQ(objs.size(), 1u);
+  EXPECT_NE(objs[0].id, id);
+  EXPECT_EQ(objs[0].age_s, 0.0);
+}
+
+TEST(ObjectExtractor, OlderParticlesGiveAHigherScoreInUnitRange) {
+  Scene s;
+  ObjectExtractor ex(testParams());
+  s.build({{0.0, 0.0, 2.0, 1.0, 3.0, 0.0}}, 1'000'000, 1'000'000);  // age 0
+  const double young = ex.extract(s.geom, s.cells, s.particles, 1'000'000).at(0).score;
+  ex.reset();
+  s.build({{0.0, 0.0, 2.0, 1.0, 3.0, 0.0}}, 3'000'000, 1'000'000);  // age 2 s
+  const double old = ex.extract(s.geom, s.cells, s.particles, 3'000'000).at(0).score;
+  EXPECT_GE(young, 0.0);
+  EXPECT_LE(old, 1.0);
+  EXPECT_GT(old, young + 0.2);
+}
+
+TEST(ObjectExtractor, SlowAndStaticBlobsGiveNoObject) {
+  Scene s;
+  ObjectParams p = testParams();
+  ObjectExtractor ex(p);
+  s.build({{0.0, 0.0, 2.0, 1.0, 0.05, 0.0}}, 1'000'000, 0);
+  EXPECT_TRUE(ex.extract(s.geom, s.cells, s.particles, 1'000'000).empty());
+  EXPECT_EQ(ex.lastStats().dropped_slow, 1u);
+  // Cells whose most probable state is static are not clustered at all.
+  s.build({{0.0, 0.0, 2.0, 1.0, 5.0, 0.0}}, 2'000'000, 0);
+  for (std::size_t i = 0; i < s.cells.p_dynamic.size(); ++i) {
+    if (s.cells.p_dynamic[i] > 0.5f) {
+      s.cells.p_dynamic[i] = 0.3f;
+      s.cells.p_static[i] = 0.65f;
+    }
+  }
+  EXPECT_TRUE(ex.extract(s.geom, s.cells, s.particles, 2'000'000).empty());
+  EXPECT_EQ(ex.lastStats().clustered_particles, 0u);
+}
+
+TEST(ObjectClassRule, TypicalExtentsAndSpeeds) {
+  const ObjectClassParams c = testParams().classes;
+  // length, width, speed → class (true extents and the partial extents radar sees).
+  EXPECT_EQ(classifyObject(4.5, 1.8, 8.3, c), ObjectClass::kCar);
+  EXPECT_EQ(classifyObject(3.2, 1.6, 12.0, c), ObjectClass::kCar);
+  EXPECT_EQ(classifyObject(10.0, 2.5, 8.0, c), ObjectClass::kLargeVehicle);
+  EXPECT_EQ(classifyObject(12.0, 2.5, 5.0, c), ObjectClass::kLargeVehicle);
+  EXPECT_EQ(classifyObject(1.8, 0.6, 5.0, c), ObjectClass::kTwoWheeler);
+  EXPECT_EQ(classifyObject(2.2, 0.8, 12.0, c), ObjectClass::kTwoWheeler);
+  EXPECT_EQ(classifyObject(0.5, 0.5, 1.3, c), ObjectClass::kPedestrian);
+  EXPECT_EQ(classifyObject(0.8, 0.4, 1.0, c), ObjectClass::kPedestrian);
+  EXPECT_EQ(classifyObject(2.0, 1.5, 1.0, c), ObjectClass::kPedestrianGroup);
+  EXPECT_EQ(classifyObject(0.6, 2.0, 1.2, c), ObjectClass::kPedestrianGroup);  // width > length
+}
+
+TEST(ObjectParams, ShippedConfigLoadsAndBadValuesAreRefusedNamingTheKey) {
+  EXPECT_NO_THROW(testParams());
+  auto refused = [](const std::string& yaml, const std::string& key) {
+    try {
+      ObjectParams::fromYaml(YAML::Load(yaml));
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("'" + key + "'"), std::string::npos) << e.what();
+      return;
+    }
+    ADD_FAILURE() << "not refused: " << yaml;
+  };
+  refused("cluster: {min_cluster_size: 1}", "cluster.min_cluster_size");
+  refused("cluster: {selection: best}", "cluster.selection");
+  refused("score: {age_share: 1.5}", "score.age_share");
+  refused("tracking: {gate_m: -1}", "tracking.gate_m");
+  refused("tracking: {gate_m: abc}", "tracking.gate_m");
+  refused("filter: {min_cels: 3}", "filter.min_cels");
+  refused("foo: 1", "foo");
+}
+
+}  // namespace
+}  // namespace rdogm::dogm
