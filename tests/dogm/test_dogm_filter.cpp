@@ -621,5 +621,47 @@ TEST(DogmFilter, SnapshotCarriesGeometryStateAndVelocityStatistics) {
   EXPECT_EQ(s.var_vx.size(), s.vel_cells.size());
   for (float v : s.var_vy) EXPECT_GE(v, 0.0f);
 }
+
+TEST(DogmFilter, GarbageInputNeverCrashesAndKeepsTheInvariants) {
+  for (const Mode mode : {Mode::kRadarCentric, Mode::kHsbofRs}) {
+    DogmParams p = DogmParams::defaults();
+    p.applyMode(mode);
+    DogmFilter f(p, 17);
+    Rng rng(23);
+    std::int64_t t = 0;
+    int used = 0;
+    for (int k = 0; k < 150; ++k) {
+      // mostly forward, sometimes backwards or far ahead
+      const double u = rng.uniform();
+      t += u < 0.1 ? -30000
+                   : (u < 0.13 ? 3000000 : static_cast<std::int64_t>(rng.uniform(0, 80000)));
+      SensorMount m = frontRadar(k % 4, rng.uniform(-4.0, 4.0));
+      m.fov_half_rad = rng.uniform(0.05, 3.14159);
+      m.max_range_m = rng.uniform() < 0.1 ? 1e9 : rng.uniform(5.0, 150.0);
+      m.x_m = rng.uniform() < 0.05 ? 1e7 : rng.uniform(-2, 4);
+      EgoState e = ego(rng.uniform(-5, 5) + (rng.uniform() < 0.05 ? 1e8 : 0.0), rng.uniform(-5, 5),
+                       rng.uniform(-10, 10));
+      std::vector<Detection> d;
+      const int nd = static_cast<int>(rng.uniform(0, 300));
+      for (int i = 0; i < nd; ++i) {
+        Detection x;
+        const double w = rng.uniform();
+        const double big = w < 0.05 ? 1e12 : (w < 0.1 ? 0.0 : 1.0);
+        x.x_m = rng.uniform(-60, 60) * big;
+        x.y_m = rng.uniform(-60, 60) * big;
+        x.range_rate_compensated_mps = rng.uniform(-80, 80);
+        x.rcs_dbsm = rng.uniform(-40, 40);
+        if (w > 0.97) x.y_m = std::nan("");
+        d.push_back(x);
+      }
+      const UpdateResult r = f.update(scan(t, m, e, d));
+      used += r.status == UpdateStatus::kOk || r.status == UpdateStatus::kEmptyScan ||
+              r.status == UpdateStatus::kResetTimeJump;
+      if (r.status == UpdateStatus::kSkippedTimeBackwards) t = f.lastTimestampUs();
+    }
+    EXPECT_GT(used, 100);
+    EXPECT_EQ(invariantViolation(f), "") << modeName(mode);
+  }
+}
 }  // namespace
 }  // namespace rdogm::dogm

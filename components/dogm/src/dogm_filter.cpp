@@ -289,7 +289,6 @@ void DogmFilter::updateParticleWeights(const SensorPose& pose, double /*vr_std_m
   const auto& pp = p_.particles;
   const double sigma_d = p_.state.sigma_d_m;
   const double gate = pp.weight_gate_m;
-  const double search = gate + std::sqrt(2.0) * geom_.resolution_m;
   const std::size_t n = particles_.size();
   std::size_t i = 0;
   while (i < n) {
@@ -297,17 +296,20 @@ void DogmFilter::updateParticleWeights(const SensorPose& pose, double /*vr_std_m
     const std::size_t e = particles_.cellEnd(c);
     double cx = 0.0, cy = 0.0, dist = 0.0;
     geom_.cellCenter(c, cx, cy);
-    // Decided per cell, so all particles of a cell see the same kind of update.
-    if (det_index_.nearest(cx, cy, gate, dist) >= 0) {
+    // The cell's nearest detection (decided per cell, so all particles of a cell see the same
+    // measurement); d_p is each particle's own distance to it.
+    const int j = det_index_.nearest(cx, cy, gate, dist);
+    if (j >= 0) {
+      const double xd = dets_.x_m[j], yd = dets_.y_m[j];
+      const double vr = dets_.vr_mps[j];
       for (std::size_t k = i; k < e; ++k) {
-        double d_p = 0.0;
-        const int j = det_index_.nearest(particles_.x_m[k], particles_.y_m[k], search, d_p);
-        if (j < 0) continue;
-        const double lx = particles_.x_m[k] - pose.x_m, ly = particles_.y_m[k] - pose.y_m;
+        const double px = particles_.x_m[k], py = particles_.y_m[k];
+        const double d_p = fastHypot(px - xd, py - yd);
+        const double lx = px - pose.x_m, ly = py - pose.y_m;
         const double ln = fastHypot(lx, ly);
         if (!(ln > 0.0)) continue;
         const double r_p = (particles_.vx_mps[k] * lx + particles_.vy_mps[k] * ly) / ln;
-        const double f_r = rangeRatePdf(r_p - dets_.vr_mps[j], pp.range_rate_sigma_mps);
+        const double f_r = rangeRatePdf(r_p - vr, pp.range_rate_sigma_mps);
         const double f_d = distancePdf(d_p, sigma_d);
         particles_.weight[k] =
             static_cast<float>(particleWeightEq16(f_d, f_r, pp.epsilon, particles_.weight[k]));
@@ -412,7 +414,7 @@ UpdateResult DogmFilter::update(const RadarScanData& scan) {
       r.num_particles = particles_.size();
       return r;
     }
-    dt_s = static_cast<double>(t - last_t_us_) * 1e-6;
+    dt_s = (static_cast<double>(t) - static_cast<double>(last_t_us_)) * 1e-6;  // no overflow
     if (dt_s > p_.time.max_gap_s) {
       std::ostringstream s;
       s << "time jump of " << dt_s << " s (> time.max_gap_s = " << p_.time.max_gap_s

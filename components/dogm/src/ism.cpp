@@ -114,6 +114,13 @@ void RadarFovIsm::compute(const GridGeometry& geom, const SensorPose& pose,
   double r_loop = max_free_m + half_diag;
   if (n > 0) r_loop = std::max(r_loop, max_det_range_m + max_extent_m + gate);
   r_loop = std::min(r_loop, rmax + half_diag);
+  // Nothing beyond the grid matters: bound the loop (and the integer conversions) by it.
+  const double gw = geom.width * res, gh = geom.height * res;
+  const double diag = std::hypot(gw, gh);
+  const double to_centre =
+      std::hypot(pose.x_m - (geom.origin_x_m + 0.5 * gw), pose.y_m - (geom.origin_y_m + 0.5 * gh));
+  if (!(to_centre < diag)) return;
+  r_loop = std::min(r_loop, 2.0 * diag);
   if (r_loop <= rmin) return;
 
   // Bounding box of the sector (sensor point, the two edge rays, and axis extremes inside the FOV).
@@ -155,12 +162,18 @@ void RadarFovIsm::compute(const GridGeometry& geom, const SensorPose& pose,
     scan_id_ = 1;
   }
   const double cyaw = std::cos(pose.yaw_rad), syaw = std::sin(pose.yaw_rad);
-  const double reach = std::max(gate, max_extent_m);
+  const double reach = std::min(std::max(gate, max_extent_m), diag);
   const int reach_cells = static_cast<int>(std::ceil(reach / res)) + 1;
   const double gate2 = gate * gate;
   const double reach2 = reach * reach;
   for (std::size_t i = 0; i < n; ++i) {
     const double xd = dets.x_m[i], yd = dets.y_m[i];
+    // far outside the grid (also keeps the integer conversions below in range)
+    const double ext_m = geom.width * res + reach;
+    if (!(xd > geom.origin_x_m - reach && xd < geom.origin_x_m + ext_m &&
+          yd > geom.origin_y_m - reach && yd < geom.origin_y_m + geom.height * res + reach)) {
+      continue;
+    }
     const int dc = geom.colOf(xd), dr = geom.rowOf(yd);
     const int ca = std::max(0, dc - reach_cells), cb = std::min(geom.width - 1, dc + reach_cells);
     const int ra = std::max(0, dr - reach_cells), rb = std::min(geom.height - 1, dr + reach_cells);
@@ -310,8 +323,12 @@ void RayCastIsm::compute(const GridGeometry& geom, const SensorPose& pose, const
   }
   const int sc = geom.colOf(pose.x_m);
   const int sr = geom.rowOf(pose.y_m);
+  if (!geom.inside(sc, sr)) return;  // a sensor outside the grid casts no rays into it
+  // Rays are clipped to the grid: a longer one would only walk outside it.
+  const double max_len_m = std::hypot(geom.width, geom.height) * geom.resolution_m;
   for (std::size_t i = 0; i < dets.size(); ++i) {
     if (dets.range_m[i] > mount.max_range_m) continue;
+    if (!(dets.range_m[i] <= max_len_m)) continue;
     const int ec = geom.colOf(dets.x_m[i]);
     const int er = geom.rowOf(dets.y_m[i]);
     // Bresenham from the sensor cell to the detection cell [26].

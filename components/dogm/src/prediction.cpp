@@ -9,7 +9,9 @@ namespace rdogm::dogm {
 namespace {
 double scaled(double q, double steps) {
   if (q <= 0.0 || steps <= 0.0) return 0.0;
-  if (q >= 1.0) return 1.0;
+  if (q >= 1.0 - 1e-12) return 1.0;
+  if (steps == 1.0) return q;
+  if (q < 1e-9) return q * steps;  // first order, exact to 1e-18
   return 1.0 - std::pow(1.0 - q, steps);
 }
 }  // namespace
