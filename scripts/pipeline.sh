@@ -1,0 +1,130 @@
+#!/usr/bin/env bash
+# The pipeline as separate processes over loopback Fast DDS on one sequence of a RadarScenes-layout
+# dataset: static_map_exporter, dogm_node and dogm_recorder start, dogm_bridge replays the
+# sequence; when it is done the rest are stopped with SIGTERM and every exit code is checked.
+# Writes OUT_DIR/{metrics.json,report.md,objects.csv,static_map.bt,frames/,logs/}.
+#
+# Usage: scripts/pipeline.sh --dataset DIR --sequence NAME --out OUT_DIR
+#                            [--mode radar_centric|hsbof_rs] [--domain N] [--rate X] [--no-render]
+# Binaries from build/bin of this repository (or $RDOGM_BIN). Domain from --domain, else
+# ROS_DOMAIN_ID, else 0. Runs in its own loopback-only network namespace unless RDOGM_NO_NETNS=1
+# (then the caller provides one).
+set -euo pipefail
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+usage() { sed -n '2,11p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2; }
+die() { echo "pipeline: $*" >&2; exit 2; }
+
+dataset="" sequence="" out="" mode="radar_centric" domain="${ROS_DOMAIN_ID:-0}" rate="0" render=1
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --dataset) dataset="${2:-}"; shift 2 ;;
+    --sequence) sequence="${2:-}"; shift 2 ;;
+    --out) out="${2:-}"; shift 2 ;;
+    --mode) mode="${2:-}"; shift 2 ;;
+    --domain) domain="${2:-}"; shift 2 ;;
+    --rate) rate="${2:-}"; shift 2 ;;
+    --no-render) render=0; shift ;;
+    -h|--help) usage; exit 0 ;;
+    *) usage; die "unknown argument '$1'" ;;
+  esac
+done
+[ -n "$dataset" ] || die "--dataset is required"
+[ -n "$sequence" ] || die "--sequence is required"
+[ -n "$out" ] || die "--out is required"
+[ -d "$dataset" ] || die "dataset folder '$dataset' does not exist"
+case "$mode" in radar_centric|hsbof_rs) ;; *) die "--mode must be radar_centric or hsbof_rs" ;; esac
+[[ "$domain" =~ ^[0-9]+$ ]] && [ "$domain" -le 232 ] || die "domain id '$domain' is not in 0..232"
+
+if [ "${RDOGM_NO_NETNS:-0}" != "1" ]; then
+  export RDOGM_NO_NETNS=1
+  exec bash "$root/scripts/netns.sh" bash "${BASH_SOURCE[0]}" --dataset "$dataset" \
+    --sequence "$sequence" --out "$out" --mode "$mode" --domain "$domain" --rate "$rate" \
+    $([ "$render" = 1 ] || echo --no-render)
+fi
+
+bin="${RDOGM_BIN:-$root/build/bin}"
+for b in dogm_bridge dogm_node dogm_recorder static_map_exporter; do
+  [ -x "$bin/$b" ] || die "missing executable $bin/$b (build first: cmake --build build)"
+done
+mkdir -p "$out/logs"
+logs="$out/logs"
+
+declare -A pids=()
+stop_all() {
+  for name in "${!pids[@]}"; do kill -KILL "${pids[$name]}" 2>/dev/null || true; done
+}
+trap stop_all EXIT
+
+fail_component() {  # name, reason
+  echo "pipeline: $1 failed ($2); last lines of $logs/$1.log:" >&2
+  tail -n 20 "$logs/$1.log" >&2 || true
+  exit 1
+}
+
+start() {  # name, args...
+  local name="$1"; shift
+  "$bin/$name" "$@" >"$logs/$name.log" 2>&1 &
+  pids[$name]=$!
+}
+
+check_alive() {
+  for name in "${!pids[@]}"; do
+    if ! kill -0 "${pids[$name]}" 2>/dev/null; then
+      local rc=0
+      wait "${pids[$name]}" || rc=$?
+      unset "pids[$name]"
+      fail_component "$name" "exited early with code $rc"
+    fi
+  done
+}
+
+wait_for_line() {  # name, text, timeout_s
+  local deadline=$((SECONDS + $3))
+  until grep -q "$2" "$logs/$1.log" 2>/dev/null; do
+    check_alive
+    [ $SECONDS -lt $deadline ] || fail_component "$1" "no '$2' within $3 s"
+    sleep 0.1
+  done
+}
+
+stop() {  # name, timeout_s: SIGTERM, wait, check exit code 0
+  local name="$1" timeout="$2" pid="${pids[$1]}"
+  kill -TERM "$pid" 2>/dev/null || true
+  local deadline=$((SECONDS + timeout))
+  while kill -0 "$pid" 2>/dev/null; do
+    if [ $SECONDS -ge $deadline ]; then
+      kill -KILL "$pid" 2>/dev/null || true
+      fail_component "$name" "did not stop within $timeout s of SIGTERM"
+    fi
+    sleep 0.1
+  done
+  local rc=0
+  wait "$pid" || rc=$?
+  unset "pids[$name]"
+  [ "$rc" -eq 0 ] || fail_component "$name" "exit code $rc"
+}
+
+echo "pipeline: $sequence of $dataset, mode $mode, domain $domain -> $out"
+render_flag=()
+[ "$render" = 1 ] && render_flag=(--render)
+start static_map_exporter --out "$out/static_map.bt" --domain "$domain"
+start dogm_node --mode "$mode" --domain "$domain"
+start dogm_recorder --dataset "$dataset" --sequence "$sequence" --out "$out" --mode "$mode" \
+  --domain "$domain" "${render_flag[@]}"
+wait_for_line dogm_recorder "ready" 60
+
+# The bridge runs in the foreground; the others must stay alive meanwhile.
+"$bin/dogm_bridge" --dataset "$dataset" --sequence "$sequence" --rate "$rate" --domain "$domain" \
+  >"$logs/dogm_bridge.log" 2>&1 &
+bridge=$!
+while kill -0 "$bridge" 2>/dev/null; do check_alive; sleep 0.2; done
+rc=0; wait "$bridge" || rc=$?
+[ "$rc" -eq 0 ] || fail_component dogm_bridge "exit code $rc"
+echo "pipeline: $(grep -o 'done: [0-9]* scans published' "$logs/dogm_bridge.log" || echo 'bridge done')"
+
+stop dogm_node 120          # processes what it already received, then exits
+stop dogm_recorder 300      # writes objects.csv, metrics.json, report.md, frames
+stop static_map_exporter 60 # final save of static_map.bt
+trap - EXIT
+echo "pipeline: outputs in $out"
