@@ -41,8 +41,8 @@ if(RDOGM_CYCLONE_TESTS AND TARGET dogm_bridge AND TARGET dogm_node AND TARGET do
   endforeach()
 
   rdogm_add_gtest(test_ros2_cyclone_pipeline SOURCES cyclone_pipeline_test.cpp
-                  LIBS rdogm_radarscenes
-                  ENV RDOGM_TEST_DOMAIN=50 TIMEOUT 240 LABELS dds)  # uses domains 50 and 51
+                  LIBS rdogm_radarscenes rdogm_dds rdogm_convert rdogm_msgs
+                  ENV RDOGM_TEST_DOMAIN=50 TIMEOUT 300 LABELS dds)  # uses domains 50, 51, 52
   target_compile_definitions(test_ros2_cyclone_pipeline PRIVATE
     RDOGM_TEST_BIN_DIR="${CMAKE_BINARY_DIR}/tests")
   add_dependencies(test_ros2_cyclone_pipeline cyclone_radar_publisher cyclone_ros2_subscriber

@@ -25,9 +25,13 @@
 #include <thread>
 #include <vector>
 
+#include "rdogm/convert/convert.hpp"
+#include "rdogm/dds/endpoint.hpp"
+#include "rdogm/dds/topics.hpp"
 #include "rdogm/radarscenes/dataset.hpp"
 #include "rdogm/radarscenes/objects_gt.hpp"
 #include "rdogm/radarscenes/sequence_reader.hpp"
+#include "rdogm_msgs/msg/RadarScanPubSubTypes.h"
 
 namespace fs = std::filesystem;
 
@@ -160,6 +164,8 @@ class CycloneRos2Pipeline : public ::testing::Test {
     }
     auto reader = rdogm::radarscenes::SequenceReader::open(ds, "sequence_1");
     num_scans_ = reader.scanTimestamps().size();
+    rdogm::radarscenes::ScanRecord rec;
+    while (reader.next(rec)) scans_[rec.scan.timestamp_us] = rec.scan;
     gt_ =
         rdogm::radarscenes::readObjectsGt((dir_ / "ds" / "sequence_1" / "objects_gt.csv").string());
   }
@@ -374,6 +380,7 @@ class CycloneRos2Pipeline : public ::testing::Test {
   static inline bool keep_ = false;
   static inline std::size_t num_scans_ = 0;
   static inline std::vector<rdogm::radarscenes::GtObject> gt_;
+  static inline std::map<std::int64_t, rdogm::RadarScanData> scans_;
 };
 
 TEST_F(CycloneRos2Pipeline, PointCloud2AndOdometryInOccupancyGridWithTheCarOccupiedOut) {
@@ -382,6 +389,80 @@ TEST_F(CycloneRos2Pipeline, PointCloud2AndOdometryInOccupancyGridWithTheCarOccup
 
 TEST_F(CycloneRos2Pipeline, RadarMsgsRadarScanAndOdometryInOccupancyGridWithTheCarOccupiedOut) {
   runPipeline("returns", baseDomain() + 1);
+}
+
+}  // namespace
+
+namespace {
+
+// The bridge alone, its output read by Fast DDS: every PointCloud2 becomes a RadarScan equal to
+// what the dataset reader delivers for that scan: mounting, interpolated ego state, vehicle-frame
+// positions and the ego-compensated range rate the bridge computed from the raw one.
+TEST_F(CycloneRos2Pipeline, BridgeScansFromPointCloud2EqualTheDatasetScans) {
+  const int domain = baseDomain() + 2;
+  const fs::path run = dir_ / "bridge_only";
+  fs::create_directories(run);
+  const std::string d = std::to_string(domain);
+  const std::string profiles = std::string(RDOGM_CONFIG_DIR) + "/dds/loopback_udp.xml";
+  rdogm::dds::ParticipantOptions o;
+  o.domain_id = domain;
+  o.name = "ros2_bridge_test_reader";
+  o.profiles_file = profiles;
+  rdogm::dds::Participant participant(o);
+  rdogm::dds::Reader<rdogm_msgs::msg::RadarScanPubSubType> reader(
+      participant, rdogm::dds::topics::kRadarScan, rdogm::dds::topics::radarScanLosslessQos());
+  const pid_t bridge =
+      spawn({std::string(RDOGM_BIN_DIR) + "/dogm_bridge", "--ros2-input", "--inputs", "points",
+             "--sensors", (dir_ / "sensors.yaml").string(), "--domain", d, "--profiles", profiles},
+            run / "bridge.out", run / "bridge.err", false);
+  const pid_t pub = spawn({std::string(RDOGM_TEST_BIN_DIR) + "/cyclone_radar_publisher", d,
+                           (dir_ / "ds").string(), "sequence_1", "points", "1.0"},
+                          run / "pub.out", run / "pub.err", true);
+  ASSERT_GT(bridge, 0);
+  ASSERT_GT(pub, 0);
+  std::size_t got = 0, compared_detections = 0;
+  double max_dxy = 0, max_dvr = 0, max_dvrc = 0, max_dego = 0;
+  rdogm_msgs::msg::RadarScan msg;
+  while (got < num_scans_ && reader.takeWait(msg, std::chrono::seconds(45))) {
+    rdogm::RadarScanData s;
+    ASSERT_EQ(rdogm::convert::fromMsg(msg, s), "");
+    ++got;
+    const auto it = scans_.find(s.timestamp_us);
+    ASSERT_NE(it, scans_.end()) << "scan at " << s.timestamp_us << " not in the dataset";
+    const rdogm::RadarScanData& e = it->second;
+    ASSERT_EQ(s.sensor.id, e.sensor.id);
+    EXPECT_NEAR(s.sensor.x_m, e.sensor.x_m, 1e-12);
+    EXPECT_NEAR(s.sensor.yaw_rad, e.sensor.yaw_rad, 1e-12);
+    ASSERT_EQ(s.detections.size(), e.detections.size());
+    max_dego =
+        std::max({max_dego, std::abs(s.ego.x_m - e.ego.x_m), std::abs(s.ego.y_m - e.ego.y_m),
+                  std::abs(s.ego.yaw_rad - e.ego.yaw_rad), std::abs(s.ego.vx_mps - e.ego.vx_mps),
+                  std::abs(s.ego.yaw_rate_rps - e.ego.yaw_rate_rps)});
+    for (std::size_t k = 0; k < s.detections.size(); ++k) {
+      const auto& a = s.detections[k];
+      const auto& b = e.detections[k];
+      max_dxy = std::max({max_dxy, std::abs(a.x_m - b.x_m), std::abs(a.y_m - b.y_m)});
+      max_dvr = std::max(max_dvr, std::abs(a.range_rate_mps - b.range_rate_mps));
+      max_dvrc =
+          std::max(max_dvrc, std::abs(a.range_rate_compensated_mps - b.range_rate_compensated_mps));
+      ++compared_detections;
+    }
+  }
+  const int pub_rc = waitExit(pub, std::chrono::seconds(30));
+  kill(bridge, SIGTERM);
+  const int bridge_rc = waitExit(bridge, std::chrono::seconds(15));
+  EXPECT_EQ(pub_rc, 0) << slurp(run / "pub.err");
+  EXPECT_EQ(bridge_rc, 0) << slurp(run / "bridge.err");
+  std::printf(
+      "bridge only: %zu of %zu scans, %zu detections; max |d xy| %.2e m, |d vr| %.2e m/s, "
+      "|d vr_compensated| %.2e m/s, |d ego| %.2e\n",
+      got, num_scans_, compared_detections, max_dxy, max_dvr, max_dvrc, max_dego);
+  // Best-effort input over loopback: allow a few lost clouds, nothing else.
+  EXPECT_GE(got, num_scans_ - num_scans_ / 50) << slurp(run / "bridge.err");
+  EXPECT_LT(max_dxy, 1e-4);   // float32 points on the wire, 100 m ranges
+  EXPECT_LT(max_dvr, 1e-5);   // float32 range rate
+  EXPECT_LT(max_dvrc, 1e-4);  // recomputed from odometry vs. the stored value
+  EXPECT_LT(max_dego, 1e-9);  // same interpolation of the same odometry rows
 }
 
 }  // namespace
