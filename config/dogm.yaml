@@ -14,6 +14,7 @@ modifications:
 grid:
   size_m: 100.0          # side of the square ego-centred grid (500 x 500 cells)
   resolution_m: 0.2      # cell side, paper IV-A
+  recentre_cells: 1      # shift the grid once the ego is this many cells off-centre (1: always centred)
 
 ism:
   angular_bin_rad: 0.00872664626   # 0.5 deg: angular sectors of the FOV for the free-space boundary

@@ -398,6 +398,24 @@ TEST(DogmFilter, EgoTranslationByFractionalCellsKeepsTheRemainder) {
   EXPECT_LE(std::fabs(centre - 2.6 * res), 0.5 * res + 1e-9);
 }
 
+TEST(DogmFilter, RecentreHysteresisShiftsOnlyBeyondItsThresholdAndThenExactly) {
+  DogmParams p = DogmParams::defaults();
+  p.grid.recentre_cells = 5;
+  DogmFilter f(p, 1);
+  const SensorMount m = frontRadar();
+  const double res = 0.2;
+  auto run = [&](double ex, int k) {
+    const EgoState e = ego(ex, 0, 0);
+    return f.update(scan(k * kStepUs, m, e, segment(e, m, 20.0, -5.0, 20.0, 5.0, 0.25)));
+  };
+  run(0.0, 0);
+  run(4.3 * res, 1);  // 4 cells off-centre: below the threshold, no shift
+  EXPECT_DOUBLE_EQ(f.geometry().origin_x_m, -50.0);
+  run(6.2 * res, 2);  // 6 cells: recentre exactly (6 cells, the 0.2 cell remainder kept)
+  EXPECT_NEAR(f.geometry().origin_x_m, -50.0 + 6 * res, 1e-9);
+  EXPECT_EQ(argmaxAt(f, 20.05, 0.05), kS);
+}
+
 TEST(DogmFilter, NonFiniteDetectionsAreRejectedAndCountedTheRestUsed) {
   DogmFilter f(DogmParams::defaults(), 1);
   const SensorMount m = frontRadar();

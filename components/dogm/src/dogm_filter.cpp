@@ -115,12 +115,17 @@ void DogmFilter::followEgo(const EgoState& ego, int& dcol, int& drow) {
   // kept exactly and the origin stays on the lattice anchor + k * resolution.
   const long long oc = std::llround((ego.x_m - anchor_x_m_) / res - 0.5 * geom_.width);
   const long long orow = std::llround((ego.y_m - anchor_y_m_) / res - 0.5 * geom_.height);
-  const long long dc = oc - offset_col_;
-  const long long dr = orow - offset_row_;
-  offset_col_ = oc;
-  offset_row_ = orow;
-  geom_.origin_x_m = anchor_x_m_ + static_cast<double>(oc) * res;
-  geom_.origin_y_m = anchor_y_m_ + static_cast<double>(orow) * res;
+  long long dc = oc - offset_col_;
+  long long dr = orow - offset_row_;
+  // Hysteresis (grid.recentre_cells, 1 = always within half a cell of the centre): fewer shifts.
+  const long long th = p_.grid.recentre_cells;
+  if (std::llabs(dc) < th && std::llabs(dr) < th) {
+    dc = dr = 0;
+  }
+  offset_col_ += dc;
+  offset_row_ += dr;
+  geom_.origin_x_m = anchor_x_m_ + static_cast<double>(offset_col_) * res;
+  geom_.origin_y_m = anchor_y_m_ + static_cast<double>(offset_row_) * res;
   const long long lim = std::max(geom_.width, geom_.height);
   dcol = static_cast<int>(std::clamp(dc, -lim, lim));
   drow = static_cast<int>(std::clamp(dr, -lim, lim));
@@ -139,44 +144,54 @@ void DogmFilter::predict(double dt_s, const EgoState& ego) {
   float* pf = cells_.p_free.data();
   float* ps = cells_.p_static.data();
   float* pd = cells_.p_dynamic.data();
+  // The cells with particles keep their state for their own transition below; all others decay
+  // in one branch-free (vectorisable) pass over the four arrays.
+  const std::vector<std::int32_t>& occ = particles_.occupiedCells();
+  saved_state_.resize(4 * occ.size());
+  for (std::size_t k = 0; k < occ.size(); ++k) {
+    const std::int32_t c = occ[k];
+    saved_state_[4 * k + 0] = pu[c];
+    saved_state_[4 * k + 1] = pf[c];
+    saved_state_[4 * k + 2] = ps[c];
+    saved_state_[4 * k + 3] = pd[c];
+  }
   if (dt_s > 0.0) {
+    const float kf = 1.0f - uf, ks = 1.0f - us, kd = 1.0f - ud;
     for (int c = 0; c < nc; ++c) {
-      if (particles_.cellCount(c) != 0) continue;
       const float f = pf[c], s = ps[c], d = pd[c];
       pu[c] += uf * f + us * s + ud * d;
-      pf[c] = f - uf * f;
-      ps[c] = s - us * s;
-      pd[c] = d - ud * d;
+      pf[c] = kf * f;
+      ps[c] = ks * s;
+      pd[c] = kd * d;
     }
   }
   // Cells with particles: P(v != 0) from their mean velocity; the dynamic mass moves with them.
   prev_particle_cells_.clear();
   const std::size_t n = particles_.size();
-  std::size_t i = 0;
-  while (i < n) {
-    const std::int32_t c = particles_.cell[i];
-    const std::size_t e = particles_.cellEnd(c);
+  for (std::size_t slot = 0; slot < occ.size(); ++slot) {
+    const std::int32_t c = occ[slot];
+    const std::size_t b = particles_.cellBegin(c), e = particles_.cellEnd(c);
     double vx = 0.0, vy = 0.0;
     particles_.cellMeanVelocity(c, vx, vy);
     const double pm = correction_.pMoving(fastHypot(vx, vy));
     const Matrix4 m = prediction_.transition(decay, pm, 1.0 - pm);
-    const State4 x = {pu[c], pf[c], ps[c], pd[c]};
+    const State4 x = {saved_state_[4 * slot], saved_state_[4 * slot + 1],
+                      saved_state_[4 * slot + 2], saved_state_[4 * slot + 3]};
     const State4 y = OccupancyPrediction::apply(m, x);
     double wsum = 0.0;
-    for (std::size_t k = i; k < e; ++k) wsum += particles_.weight[k];
+    for (std::size_t k = b; k < e; ++k) wsum += particles_.weight[k];
     if (wsum > 0.0) {
       const float scale = static_cast<float>(y[kD] / wsum);
-      for (std::size_t k = i; k < e; ++k) particles_.weight[k] *= scale;
+      for (std::size_t k = b; k < e; ++k) particles_.weight[k] *= scale;
     } else {
-      const float w = static_cast<float>(y[kD] / static_cast<double>(e - i));
-      for (std::size_t k = i; k < e; ++k) particles_.weight[k] = w;
+      const float w = static_cast<float>(y[kD] / static_cast<double>(e - b));
+      for (std::size_t k = b; k < e; ++k) particles_.weight[k] = w;
     }
     pu[c] = static_cast<float>(y[kU]);
     pf[c] = static_cast<float>(y[kF]);
     ps[c] = static_cast<float>(y[kS]);
     pd[c] = 0.0f;  // carried by the particles now
     prev_particle_cells_.push_back(c);
-    i = e;
   }
   // Constant-velocity motion (world frame).
   for (std::size_t k = 0; k < n; ++k) {
@@ -200,7 +215,7 @@ void DogmFilter::predict(double dt_s, const EgoState& ego) {
   // to fill 1, or a vacated part becomes unknown.
   const double cap = 1.0 - 3.0 * p_.time.min_state_probability;
   const std::size_t n2 = particles_.size();
-  i = 0;
+  std::size_t i = 0;
   while (i < n2) {
     const std::int32_t c = particles_.cell[i];
     const std::size_t e = particles_.cellEnd(c);

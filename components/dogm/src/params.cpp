@@ -122,6 +122,7 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root) {
     MapReader m(r.sub("grid"), "grid");
     m.get("size_m", p.grid.size_m);
     m.get("resolution_m", p.grid.resolution_m);
+    m.get("recentre_cells", p.grid.recentre_cells);
     m.finish();
   }
   {
@@ -232,6 +233,9 @@ void DogmParams::validate() const {
     fail("grid.size_m", "must be a whole multiple of grid.resolution_m");
   }
   if (cells > 20000) fail("grid.size_m", "more than 20000 cells per side");
+  if (grid.recentre_cells < 1 || grid.recentre_cells > cells / 4) {
+    fail("grid.recentre_cells", "must be in [1, cells per side / 4]");
+  }
   requireRange("ism.angular_bin_rad", ism.angular_bin_rad, 1e-5, 0.5);
   requireRange("ism.angular_sigma_factor", ism.angular_sigma_factor, 0.0, 10.0);
   requireRange("ism.range_sigma_factor", ism.range_sigma_factor, 0.0, 10.0);

@@ -113,6 +113,7 @@ class DogmFilter {
 
   // scratch (reused every cycle)
   std::vector<std::int32_t> prev_particle_cells_;
+  std::vector<float> saved_state_;  ///< pre-prediction state of the cells with particles
   std::vector<std::uint8_t> touched_;
   std::vector<std::uint8_t> prev_argmax_dyn_;
   std::vector<std::uint32_t> decim_idx_;

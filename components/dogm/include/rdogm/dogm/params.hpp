@@ -29,6 +29,7 @@ const char* ismName(IsmType t);
 struct GridParams {
   double size_m = 100.0;      ///< side length of the square ego-centred grid
   double resolution_m = 0.2;  ///< cell side (paper IV-A)
+  int recentre_cells = 1;     ///< shift the grid once the ego is this many cells off-centre
 };
 
 struct IsmParams {
