@@ -427,7 +427,7 @@ TEST(Ros2Input, ScansWaitForOdometryAndTooOldOnesAreDroppedAndCounted) {
   in.addRadar(pending(0.55, "radar_2", 100.0), true, "", 0);  // 0.45 s: interpolated
   in.addRadar(pending(0.5, "radar_9", 100.0), true, "", 0);   // unknown frame
   in.addRadar(pending(0.6, "radar_1", 100.0), true, "no range-rate field", 0);  // refused
-  in.addRadar(pending(1.05, "radar_3", 100.0), false, "", 0);  // newer than odometry: waits
+  in.addRadar(pending(1.05, "/radar_3", 100.0), false, "", 0);  // newer than odometry: waits
   in.poll(100.1, out);
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0].sensor.id, 2);

@@ -300,6 +300,8 @@ void Ros2Input::addRadar(PendingScan scan, bool is_cloud, const std::string& pro
     last_problem_ = problem;
     return;
   }
+  // ROS 1 style "/radar_1" names the same frame as "radar_1" (tf2 drops the slash too).
+  if (!scan.frame_id.empty() && scan.frame_id.front() == '/') scan.frame_id.erase(0, 1);
   if (config_.find(scan.frame_id) == nullptr) {
     ++period_.unknown_frame;
     last_problem_ = "frame_id '" + scan.frame_id + "' is not in the sensors config";

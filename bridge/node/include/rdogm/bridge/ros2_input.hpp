@@ -111,7 +111,8 @@ class Ros2Input {
   explicit Ros2Input(Ros2InputConfig config);
 
   void addOdometry(const convert::OdometrySample& sample);
-  /// A parsed radar message; `problem` non-empty when the parser refused it.
+  /// A parsed radar message; `problem` non-empty when the parser refused it. A leading '/' of
+  /// the frame_id is ignored.
   void addRadar(PendingScan scan, bool is_cloud, const std::string& problem,
                 std::size_t nonfinite_points);
   /// Moves every scan that can be decided now into `out` (built) or into a drop counter.
