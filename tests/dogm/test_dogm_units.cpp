@@ -212,6 +212,18 @@ TEST(FalseStaticDetector, ConvertsAfterMoreThanTStaticCyclesOnlyAfterLongFree) {
   EXPECT_EQ(g.argmax(0), kD);
   set(1, 0.1f, 0.1f, 0.7f, 0.1f);
   EXPECT_FALSE(fsd.observe(g, 1));  // never free: a real static object
+  // Latched while the object stays: an unknown cycle does not release it, static converts again.
+  set(0, 0.6f, 0.1f, 0.2f, 0.1f);
+  EXPECT_FALSE(fsd.observe(g, 0));
+  set(0, 0.1f, 0.1f, 0.7f, 0.1f);
+  EXPECT_TRUE(fsd.observe(g, 0));
+  // High-confidence free space releases it; a short free history is not enough afterwards.
+  set(0, 0.05f, 0.95f, 0.0f, 0.0f);
+  EXPECT_FALSE(fsd.observe(g, 0));
+  for (int i = 0; i < 6; ++i) {
+    set(0, 0.1f, 0.1f, 0.7f, 0.1f);
+    EXPECT_FALSE(fsd.observe(g, 0)) << i;
+  }
 }
 
 // ---------------------------------------------------------------- eqs. 16, 17

@@ -41,11 +41,14 @@ bool FalseStaticDetector::observe(CellGrid& g, int c) const {
     if (v < 255) ++v;
   };
   const int t_static = p_.t_static_cycles;
+  // A converted cell stays latched (keeps being converted) until high-confidence free space shows
+  // that the object has left.
+  const bool latched = g.static_run[c] > t_static && g.free_before[c] > p_.t_free_cycles;
   if (cls == kF) {
     if (g.p_free[c] >= p_.free_confidence) {
       inc(g.free_run[c]);
       g.static_run[c] = 0;
-    } else {
+    } else if (!latched) {
       g.static_run[c] = 0;  // transitional: breaks a static run, keeps the free history
     }
     return false;
@@ -64,8 +67,8 @@ bool FalseStaticDetector::observe(CellGrid& g, int c) const {
     }
     return false;
   }
-  if (cls == kD && g.static_run[c] > t_static) {
-    inc(g.static_run[c]);  // a converted cell stays latched while the object stays
+  if (latched) {  // dynamic or unknown while the object stays
+    inc(g.static_run[c]);
     return false;
   }
   g.static_run[c] = 0;
