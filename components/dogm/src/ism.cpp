@@ -189,7 +189,12 @@ void RadarFovIsm::compute(const GridGeometry& geom, const SensorPose& pose,
     for (int row = ra; row <= rb; ++row) {
       const double yc = geom.cellCenterY(row);
       const double ddy = yc - yd;
-      for (int col = ca; col <= cb; ++col) {
+      const double chord2 = reach2 - ddy * ddy;
+      if (chord2 < 0.0) continue;
+      const double chord = std::sqrt(chord2);  // only the columns inside the reach circle
+      const int cl = std::max(ca, dc - static_cast<int>(chord / res) - 1);
+      const int cr = std::min(cb, dc + static_cast<int>(chord / res) + 1);
+      for (int col = cl; col <= cr; ++col) {
         const double xc = geom.cellCenterX(col);
         const double ddx = xc - xd;
         const double d2 = ddx * ddx + ddy * ddy;

@@ -89,7 +89,10 @@ void ParticleSet::sortByCell() {
     if (count_[c]++ == 0) occupied_.push_back(c);
     ++kept;
   }
-  std::sort(occupied_.begin(), occupied_.end());
+  // Mostly sorted already (particles move little between updates).
+  if (!std::is_sorted(occupied_.begin(), occupied_.end())) {
+    std::sort(occupied_.begin(), occupied_.end());
+  }
   std::uint32_t off = 0;
   for (const std::int32_t c : occupied_) {
     start_[c] = off;  // used as the write cursor below, restored afterwards
