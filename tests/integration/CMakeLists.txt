@@ -5,3 +5,12 @@ if(TARGET dogm_node AND TARGET dogm_bridge AND TARGET dogm_sim)
     ENV RDOGM_TEST_DOMAIN=40 TIMEOUT 300 LABELS integration)  # domains 40 and 41
   add_dependencies(test_integration_dogm_node dogm_node dogm_bridge dogm_sim)
 endif()
+
+if(TARGET dogm_recorder AND TARGET static_map_exporter AND TARGET dogm_eval)
+  rdogm_add_gtest(test_integration_pipeline SOURCES pipeline_test.cpp
+    LIBS rdogm_render nlohmann_json::nlohmann_json ${OCTOMAP_LIBRARIES}
+    ENV RDOGM_TEST_DOMAIN=42 TIMEOUT 600 LABELS integration)
+  target_include_directories(test_integration_pipeline PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+  add_dependencies(test_integration_pipeline dogm_sim dogm_bridge dogm_node dogm_recorder
+                   static_map_exporter dogm_eval)
+endif()
