@@ -31,8 +31,18 @@ bash scripts/pipeline.sh --dataset "$out/dataset" --sequence sequence_1 --out "$
   --domain "${ROS_DOMAIN_ID:-0}"
 
 stage "5/5 results"
-sed -n '/^## Table I/,/^Counts/p' "$out/report.md"
-sed -n '/^## Table II/,/^Paper (Table II/p' "$out/report.md" | grep -v '^Paper (Table II' 
+python3 - "$out/metrics.json" <<'PY'
+import json, sys
+m = json.load(open(sys.argv[1]))
+t1, t2 = m["table1"], m["table2"]
+print(f"Table I ({m['mode']}, {m['frames']} frames over DDS): dx {t1['dx_m']:.2f} m, "
+      f"dv {t1['dv_mps']:.2f} m/s, recall {100*t1['recall']:.1f} %, "
+      f"precision {100*t1['precision']:.1f} %, particles {t1['mean_particles']:.0f}")
+print("  paper, crossing vehicle: dx 1.2 m, dv 0.5 m/s, recall 97.0 %, precision 74.0 %, particles 1889")
+classes = ["car", "large_vehicle", "two_wheeler", "pedestrian", "pedestrian_group"]
+print("Table II (AP %): " + ", ".join(f"{c} {100*t2['ap'][c]:.1f}" for c in classes) +
+      f", mAP {100*t2['map']:.1f}")
+PY
 echo
 echo "demo: done in $((SECONDS - t0)) s. Outputs in $out:"
 echo "  metrics.json report.md objects.csv static_map.bt frames/ ($(ls "$out/frames" | wc -l) PNG) logs/"
