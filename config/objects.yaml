@@ -19,13 +19,16 @@ cluster:                    # rdogm::cluster::HdbscanParams (docs/evaluation_met
 filter:
   min_cells: 2              # distinct grid cells of a cluster
   min_particles: 20         # particles of a cluster
-  min_speed_mps: 0.3        # weighted mean particle speed of a cluster
-  max_length_m: 20.0        # longer clusters are implausible (merged structure)
+  min_speed_mps: 0.5        # weighted mean particle speed of a cluster (paper Fig. 4: 0.5 m/s)
+  max_length_m: 100.0       # longer clusters are dropped (the crossing car's particle smear reaches 25 m)
+  max_velocity_std_mps: 1000.0  # particle velocity spread (RMS per axis); not selective in the simulation
+  min_mass: 6.0             # summed particle weight (≈ 8 cells at P(dyn) 0.75): drops false dynamic specks
+  min_mean_p_dynamic: 0.65  # mean P(dyn) of the cluster's cells: true objects 0.67-0.78, false ones 0.56-0.66
 
 score:                      # score = s·(1 − exp(−age/age_tau_s)) + (1 − s)·(1 − exp(−mass/mass_tau))
   age_tau_s: 0.5            # weighted mean particle age
-  mass_tau: 5.0             # summed particle weight (sum of the cells' P(dyn))
-  age_share: 0.5            # s
+  mass_tau: 20.0            # summed particle weight (sum of the cells' P(dyn))
+  age_share: 0.1            # s (age is a weak, even inverted, cue in the simulation: docs/objects.md)
 
 classes:                    # first matching rule wins (docs/objects.md)
   large_min_length_m: 6.0           # 1. length >= this → large_vehicle
@@ -42,3 +45,10 @@ tracking:
   max_coast_s: 0.5          # tracks unseen for longer are deleted (their id is not reused)
   extent_alpha: 0.2         # EMA factor of the track's length, width and speed (class rule)
   keep_max_extent: true     # class rule uses max(EMA, current extent)
+  # Motion proof: report an object only when its track centre moved over the last motion_window_s
+  # at >= max(motion_min_speed_mps, motion_min_ratio * particle speed). False dynamic cells on static
+  # structure carry particle velocities but their clusters stay put. motion_window_s 0 disables it.
+  motion_window_s: 0.5
+  motion_min_ratio: 0.5
+  motion_min_speed_mps: 0.3
+  report_unproven: false    # report tracks younger than the window (motion not yet provable)

@@ -65,8 +65,15 @@ class Scene {
   ParticleSet particles;
 };
 
+ObjectParams shippedParams() {
+  return ObjectParams::fromYamlFile(std::string(RDOGM_CONFIG_DIR) + "/objects.yaml");
+}
+
+// The shipped config without the motion proof (single-frame extraction is reported at once).
 ObjectParams testParams() {
-  ObjectParams p = ObjectParams::fromYamlFile(std::string(RDOGM_CONFIG_DIR) + "/objects.yaml");
+  ObjectParams p = shippedParams();
+  p.tracking.motion_window_s = 0.0;
+  p.score.age_share = 0.5;  // so that the age term is visible in the score test
   return p;
 }
 
@@ -171,8 +178,33 @@ TEST(ObjectExtractor, SlowAndStaticBlobsGiveNoObject) {
   EXPECT_EQ(ex.lastStats().clustered_particles, 0u);
 }
 
+TEST(ObjectExtractor, MotionProofReportsMovingBlobsAndHoldsBackOnesThatStayPut) {
+  Scene s;
+  const ObjectParams p = shippedParams();
+  ASSERT_GT(p.tracking.motion_window_s, 0.0);
+  ObjectExtractor ex(p);
+  constexpr std::int64_t kDtUs = 50'000;
+  const int frames = static_cast<int>(std::ceil(p.tracking.motion_window_s / 0.05)) + 3;
+  // Blob A moves with its particles (6 m/s); blob B claims 6 m/s but stays where it is (a false
+  // dynamic patch on static structure).
+  std::size_t reported_a = 0, reported_b = 0, unproven = 0;
+  for (int k = 0; k < frames; ++k) {
+    const std::int64_t t = 1'000'000 + k * kDtUs;
+    const double dt_s = k * kDtUs * 1e-6;
+    s.build({{-10.0 + 6.0 * dt_s, 0.0, 3.0, 1.4, 6.0, 0.0}, {5.0, 8.0, 3.0, 1.4, 6.0, 0.0}}, t,
+            1'000'000, 300 + k);
+    const auto& objs = ex.extract(s.geom, s.cells, s.particles, t);
+    unproven += ex.lastStats().unproven;
+    for (const auto& o : objs) (o.y_m < 4.0 ? reported_a : reported_b)++;
+  }
+  const int young = static_cast<int>(std::ceil(p.tracking.motion_window_s / 0.05));
+  EXPECT_EQ(reported_b, 0u);
+  EXPECT_GE(reported_a, static_cast<std::size_t>(frames - young - 1));
+  EXPECT_GT(unproven, 0u);
+}
+
 TEST(ObjectClassRule, TypicalExtentsAndSpeeds) {
-  const ObjectClassParams c = testParams().classes;
+  const ObjectClassParams c = shippedParams().classes;
   // length, width, speed → class (true extents and the partial extents radar sees).
   EXPECT_EQ(classifyObject(4.5, 1.8, 8.3, c), ObjectClass::kCar);
   EXPECT_EQ(classifyObject(3.2, 1.6, 12.0, c), ObjectClass::kCar);
@@ -187,7 +219,7 @@ TEST(ObjectClassRule, TypicalExtentsAndSpeeds) {
 }
 
 TEST(ObjectParams, ShippedConfigLoadsAndBadValuesAreRefusedNamingTheKey) {
-  EXPECT_NO_THROW(testParams());
+  EXPECT_NO_THROW(shippedParams());
   auto refused = [](const std::string& yaml, const std::string& key) {
     try {
       ObjectParams::fromYaml(YAML::Load(yaml));

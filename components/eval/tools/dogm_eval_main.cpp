@@ -320,7 +320,7 @@ int run(const Options& opt) {
     details_out.open(stage.path("objects_details.csv"));
     details_out << "sequence,timestamp_us,object_id,class,score,speed_mps,length,width,"
                    "num_particles,cells,mass,mean_age_s,velocity_std_mps,mean_p_dynamic,"
-                   "nearest_gt_m\n";
+                   "nearest_gt_m,nearest_gt_class\n";
   }
 
   eval::Evaluator evaluator;
@@ -464,13 +464,19 @@ int run(const Options& opt) {
         for (std::size_t k = 0; k < frame.predictions.size() && k < det.size(); ++k) {
           const ObjectState& o = frame.predictions[k];
           double best = 1e9;
-          for (const auto& g : frame.gt)
-            best = std::min(best, std::hypot(o.x_m - g.x_m, o.y_m - g.y_m));
+          const char* best_cls = "";
+          for (const auto& g : frame.gt) {
+            const double d = std::hypot(o.x_m - g.x_m, o.y_m - g.y_m);
+            if (d < best) {
+              best = d;
+              best_cls = objectClassName(g.cls);
+            }
+          }
           details_out << seq << ',' << t << ',' << o.id << ',' << objectClassName(o.cls) << ','
                       << o.score << ',' << std::hypot(o.vx_mps, o.vy_mps) << ',' << o.length_m
                       << ',' << o.width_m << ',' << o.num_particles << ',' << det[k].cells << ','
                       << det[k].mass << ',' << det[k].mean_age_s << ',' << det[k].velocity_std_mps
-                      << ',' << det[k].mean_p_dynamic << ',' << best << '\n';
+                      << ',' << det[k].mean_p_dynamic << ',' << best << ',' << best_cls << '\n';
         }
       }
 

@@ -240,6 +240,28 @@ void ObjectExtractor::associate(std::int64_t timestamp_us) {
     tr->vx_mps = o.vx_mps;
     tr->vy_mps = o.vy_mps;
     tr->last_us = timestamp_us;
+    // Motion proof over the window: the centre must have moved.
+    const double win_s = p_.tracking.motion_window_s;
+    bool report = true;
+    if (win_s > 0.0) {
+      const auto win_us = static_cast<std::int64_t>(std::llround(win_s / kUsToS));
+      auto& h = tr->history;
+      h.push_back(Track::Sample{timestamp_us, o.x_m, o.y_m});
+      // Keep exactly one sample at or before now − window (the reference), drop older ones.
+      std::size_t drop = 0;
+      while (drop + 1 < h.size() && h[drop + 1].t_us <= timestamp_us - win_us) ++drop;
+      if (drop > 0) h.erase(h.begin(), h.begin() + static_cast<std::ptrdiff_t>(drop));
+      if (h.front().t_us > timestamp_us - win_us) {
+        report = p_.tracking.report_unproven;
+        if (!report) ++stats_.unproven;
+      } else {
+        const double dt_s = static_cast<double>(timestamp_us - h.front().t_us) * kUsToS;
+        const double moved_mps = std::hypot(o.x_m - h.front().x_m, o.y_m - h.front().y_m) / dt_s;
+        report = moved_mps >=
+                 std::max(p_.tracking.motion_min_speed_mps, p_.tracking.motion_min_ratio * speed);
+        if (!report) ++stats_.not_moving;
+      }
+    }
     o.id = tr->id;
     o.age_s = static_cast<double>(timestamp_us - tr->first_us) * kUsToS;
     double len = tr->length_m, wid = tr->width_m;
@@ -248,6 +270,7 @@ void ObjectExtractor::associate(std::int64_t timestamp_us) {
       wid = std::max(wid, o.width_m);
     }
     o.cls = classifyObject(len, wid, tr->speed_mps, p_.classes);
+    if (!report) continue;
     objects_.push_back(o);
     details_.push_back(cand_details_[c]);
   }

@@ -146,6 +146,10 @@ ObjectParams ObjectParams::fromYaml(const YAML::Node& root) {
     s.get("max_coast_s", p.tracking.max_coast_s);
     s.get("extent_alpha", p.tracking.extent_alpha);
     s.get("keep_max_extent", p.tracking.keep_max_extent);
+    s.get("motion_window_s", p.tracking.motion_window_s);
+    s.get("motion_min_ratio", p.tracking.motion_min_ratio);
+    s.get("motion_min_speed_mps", p.tracking.motion_min_speed_mps);
+    s.get("report_unproven", p.tracking.report_unproven);
     s.finish();
   }
   r.finish();
@@ -184,6 +188,9 @@ void ObjectParams::validate() const {
   nonNegative("classes.two_wheeler_max_width_m", classes.two_wheeler_max_width_m);
   positive("tracking.gate_m", tracking.gate_m);
   nonNegative("tracking.max_coast_s", tracking.max_coast_s);
+  nonNegative("tracking.motion_window_s", tracking.motion_window_s);
+  nonNegative("tracking.motion_min_ratio", tracking.motion_min_ratio);
+  nonNegative("tracking.motion_min_speed_mps", tracking.motion_min_speed_mps);
   if (!std::isfinite(tracking.extent_alpha) || tracking.extent_alpha <= 0.0 ||
       tracking.extent_alpha > 1.0) {
     fail("tracking.extent_alpha", "must be in (0, 1]");

@@ -38,6 +38,8 @@ struct ExtractionStats {
   std::size_t dropped_incoherent = 0;   ///< clusters above filter.max_velocity_std_mps or below
                                         ///< filter.min_mass / min_mean_p_dynamic
   std::size_t new_tracks = 0;           ///< objects that got a new id this frame
+  std::size_t unproven = 0;             ///< clusters not reported: track too young to prove motion
+  std::size_t not_moving = 0;           ///< clusters not reported: track centre did not move
 };
 
 class ObjectExtractor {
@@ -73,6 +75,11 @@ class ObjectExtractor {
     double x_m = 0.0, y_m = 0.0, vx_mps = 0.0, vy_mps = 0.0;
     std::int64_t first_us = 0, last_us = 0;
     double length_m = 0.0, width_m = 0.0, speed_mps = 0.0;  ///< smoothed (class rule)
+    struct Sample {
+      std::int64_t t_us;
+      double x_m, y_m;
+    };
+    std::vector<Sample> history;  ///< centres over the last motion window (oldest first)
   };
   void associate(std::int64_t timestamp_us);
 

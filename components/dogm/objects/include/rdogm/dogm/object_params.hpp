@@ -74,6 +74,15 @@ struct ObjectTrackingParams {
   double max_coast_s = 0.5;     ///< a track not seen for longer is deleted
   double extent_alpha = 0.2;    ///< EMA factor of the track's length/width/speed (class rule)
   bool keep_max_extent = true;  ///< the class rule uses the larger of EMA and the current extent
+  /// Motion proof: an object is reported only when its track's centre moved over the last
+  /// motion_window_s at ≥ max(motion_min_speed_mps, motion_min_ratio · its particle speed).
+  /// Clusters of false dynamic cells on static structure claim a speed but do not move.
+  /// 0 disables the check.
+  double motion_window_s = 0.5;
+  double motion_min_ratio = 0.5;
+  double motion_min_speed_mps = 0.3;
+  /// Report tracks younger than motion_window_s (not yet provable).
+  bool report_unproven = false;
 };
 
 struct ObjectParams {

@@ -1,0 +1,271 @@
+// dogm_eval end to end on a simulated crossing_vehicle dataset (paper sensors): metrics.json schema
+// and ranges, Table I numbers of both modes, --predictions with perfect and corrupt input, bad
+// arguments, --render.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "rdogm/eval/objects_csv.hpp"
+#include "rdogm/radarscenes/dataset.hpp"
+#include "rdogm/radarscenes/objects_gt.hpp"
+#include "rdogm/radarscenes/sequence_reader.hpp"
+#include "rdogm/render/render.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kBin = RDOGM_BIN_DIR;
+
+struct RunResult {
+  int exit_code = -1;
+  std::string err;
+};
+
+RunResult run(const std::string& args, const fs::path& err_file) {
+  const std::string cmd = kBin + "/dogm_eval " + args + " 2>" + err_file.string() + " >/dev/null";
+  const int rc = std::system(cmd.c_str());
+  RunResult r;
+  r.exit_code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  std::ifstream in(err_file);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  r.err = ss.str();
+  return r;
+}
+
+std::size_t lines(const std::string& s) {
+  std::size_t n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+nlohmann::json readJson(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+std::set<std::string> keys(const nlohmann::json& j) {
+  std::set<std::string> k;
+  for (auto it = j.begin(); it != j.end(); ++it) k.insert(it.key());
+  return k;
+}
+
+class DogmEvalTool : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = fs::temp_directory_path() / ("rdogm_eval_tool_" + std::to_string(::getpid()));
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+    dataset_ = root_ / "ds";
+    const std::string sim =
+        kBin + "/dogm_sim --scenario crossing_vehicle --sensors paper --seed 1 --out " +
+        dataset_.string() + " >/dev/null 2>&1";
+    ASSERT_EQ(std::system(sim.c_str()), 0);
+    const RunResult rc = run("--dataset " + dataset_.string() + " --mode radar_centric --out " +
+                                 (root_ / "rc").string() + " --render --render-every 150",
+                             root_ / "rc.err");
+    ASSERT_EQ(rc.exit_code, 0) << rc.err;
+    const RunResult hs = run("--dataset " + dataset_.string() + " --mode hsbof_rs --out " +
+                                 (root_ / "hs").string() + " --quiet",
+                             root_ / "hs.err");
+    ASSERT_EQ(hs.exit_code, 0) << hs.err;
+  }
+  static void TearDownTestSuite() {
+    std::error_code ec;
+    fs::remove_all(root_, ec);
+  }
+  static fs::path root_, dataset_;
+};
+fs::path DogmEvalTool::root_, DogmEvalTool::dataset_;
+
+TEST_F(DogmEvalTool, MetricsJsonHasExactlyTheSchemaKeysAndFractionsInUnitRange) {
+  const nlohmann::json j = readJson(root_ / "rc" / "metrics.json");
+  EXPECT_EQ(keys(j), (std::set<std::string>{"mode", "sequences", "frames", "table1", "table2",
+                                            "timing_ms", "input"}));
+  EXPECT_EQ(j["mode"], "radar_centric");
+  EXPECT_EQ(j["sequences"], nlohmann::json::array({"sequence_1"}));
+  EXPECT_GT(j["frames"].get<int>(), 1000);
+  EXPECT_EQ(keys(j["table1"]),
+            (std::set<std::string>{"dx_m", "dv_mps", "recall", "precision", "mean_particles"}));
+  const std::set<std::string> five{"car", "large_vehicle", "two_wheeler", "pedestrian",
+                                   "pedestrian_group"};
+  std::set<std::string> six = five;
+  six.insert("all");
+  EXPECT_EQ(keys(j["table2"]), (std::set<std::string>{"ap", "map", "recall", "precision"}));
+  EXPECT_EQ(keys(j["table2"]["ap"]), five);
+  EXPECT_EQ(keys(j["table2"]["recall"]), six);
+  EXPECT_EQ(keys(j["table2"]["precision"]), six);
+  EXPECT_EQ(keys(j["timing_ms"]), (std::set<std::string>{"cycle_median", "cycle_p99"}));
+  EXPECT_EQ(keys(j["input"]), (std::set<std::string>{"scans", "detections", "skipped"}));
+  EXPECT_EQ(keys(j["input"]["skipped"]),
+            (std::set<std::string>{"nonfinite", "unknown_sensor", "empty_scan", "time_backwards",
+                                   "decimated"}));
+  auto unit = [](const nlohmann::json& v) {
+    EXPECT_TRUE(v.is_number());
+    EXPECT_GE(v.get<double>(), 0.0);
+    EXPECT_LE(v.get<double>(), 1.0);
+  };
+  unit(j["table1"]["recall"]);
+  unit(j["table1"]["precision"]);
+  unit(j["table2"]["map"]);
+  for (const auto& k : five) unit(j["table2"]["ap"][k]);
+  for (const auto& k : six) {
+    unit(j["table2"]["recall"][k]);
+    unit(j["table2"]["precision"][k]);
+  }
+  EXPECT_GT(j["timing_ms"]["cycle_median"].get<double>(), 0.0);
+  EXPECT_GE(j["timing_ms"]["cycle_p99"].get<double>(),
+            j["timing_ms"]["cycle_median"].get<double>());
+  EXPECT_GT(j["input"]["scans"].get<long>(), 1000);
+  EXPECT_GT(j["input"]["detections"].get<long>(), 10000);
+  // The other outputs, and no staging leftovers.
+  EXPECT_TRUE(fs::is_regular_file(root_ / "rc" / "report.md"));
+  EXPECT_TRUE(fs::is_regular_file(root_ / "rc" / "objects.csv"));
+  EXPECT_NO_THROW(rdogm::eval::readObjectsCsv((root_ / "rc" / "objects.csv").string()));
+  for (const auto& e : fs::directory_iterator(root_ / "rc")) {
+    EXPECT_NE(e.path().filename().string().rfind(".dogm_eval.tmp", 0), 0u) << e.path();
+  }
+}
+
+// Measured (docs/evaluation.md): recall ≈ 0.90, precision ≈ 0.43, Δx ≈ 0.6 m, Δv ≈ 0.5 m/s,
+// ≈ 5 300 particles. Asserted with margin below what it reliably does.
+TEST_F(DogmEvalTool, CrossingVehicleRadarCentricTableOne) {
+  const nlohmann::json t1 = readJson(root_ / "rc" / "metrics.json")["table1"];
+  EXPECT_GE(t1["recall"].get<double>(), 0.85);
+  EXPECT_GE(t1["precision"].get<double>(), 0.35);
+  EXPECT_LE(t1["dx_m"].get<double>(), 1.0);
+  EXPECT_LE(t1["dv_mps"].get<double>(), 1.0);
+  EXPECT_LE(t1["mean_particles"].get<double>(), 10000.0);
+  EXPECT_GT(t1["mean_particles"].get<double>(), 0.0);
+}
+
+TEST_F(DogmEvalTool, HsbofRsBaselineHasClearlyLowerRecall) {
+  const double rc = readJson(root_ / "rc" / "metrics.json")["table1"]["recall"].get<double>();
+  const nlohmann::json hs = readJson(root_ / "hs" / "metrics.json");
+  EXPECT_EQ(hs["mode"], "hsbof_rs");
+  EXPECT_LT(hs["table1"]["recall"].get<double>(), rc - 0.3);
+}
+
+TEST_F(DogmEvalTool, RenderWritesDecodablePngs) {
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(root_ / "rc" / "frames")) {
+    const rdogm::render::Image img = rdogm::render::readPng(e.path().string());
+    EXPECT_EQ(img.width, 1000);  // 500 cells x 2 px
+    EXPECT_EQ(img.height, 1000);
+    ++n;
+  }
+  EXPECT_GE(n, 5u);
+}
+
+TEST_F(DogmEvalTool, PerfectPredictionsFromObjectsGtScoreOne) {
+  // The counting rule, re-implemented here: a track counts at t when it has a labelled detection
+  // in (t − 0.5 s, t] and its centre is inside the 100 m grid centred on the ego.
+  namespace rs = rdogm::radarscenes;
+  const rs::Dataset ds = rs::Dataset::open(dataset_.string());
+  rs::SequenceReader reader = rs::SequenceReader::open(ds, "sequence_1");
+  std::map<std::int64_t, std::vector<rs::GtObject>> gt;
+  for (const auto& g : rs::readObjectsGt((dataset_ / "sequence_1" / "objects_gt.csv").string())) {
+    gt[g.timestamp_us].push_back(g);
+  }
+  std::map<std::string, std::int64_t> last_seen;
+  std::vector<rdogm::eval::ObjectRow> rows;
+  rs::ScanRecord rec;
+  std::uint32_t id = 0;
+  while (reader.next(rec)) {
+    const std::int64_t t = rec.scan.timestamp_us;
+    for (const auto& l : rec.labels) {
+      if (!l.track_id.empty() && l.label_id <= 8) last_seen[l.track_id] = t;
+    }
+    for (const auto& g : gt[t]) {
+      const auto it = last_seen.find(g.track_id);
+      if (it == last_seen.end() || t - it->second >= 500'000) continue;
+      const double hx = 50.0, ex = rec.scan.ego.x_m, ey = rec.scan.ego.y_m;
+      if (!(g.x_seq_m >= ex - hx && g.x_seq_m < ex + hx && g.y_seq_m >= ey - hx &&
+            g.y_seq_m < ey + hx)) {
+        continue;
+      }
+      rdogm::eval::ObjectRow r;
+      r.sequence = "sequence_1";
+      r.timestamp_us = t;
+      r.object.id = ++id;
+      r.object.cls = rdogm::ObjectClass::kCar;
+      r.object.score = 1.0;
+      r.object.x_m = g.x_seq_m;
+      r.object.y_m = g.y_seq_m;
+      r.object.vx_mps = g.vx_seq_mps;
+      r.object.vy_mps = g.vy_seq_mps;
+      r.object.length_m = g.length_m;
+      r.object.width_m = g.width_m;
+      r.object.yaw_rad = g.yaw_seq_rad;
+      rows.push_back(r);
+    }
+  }
+  ASSERT_GT(rows.size(), 500u);
+  const fs::path pred = root_ / "perfect.csv";
+  rdogm::eval::writeObjectsCsv(pred.string(), rows);
+  const fs::path out = root_ / "perfect";
+  const RunResult r = run("--dataset " + dataset_.string() + " --predictions " + pred.string() +
+                              " --out " + out.string() + " --quiet",
+                          root_ / "perfect.err");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = readJson(out / "metrics.json");
+  EXPECT_EQ(j["mode"], "predictions");
+  EXPECT_DOUBLE_EQ(j["table1"]["recall"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(j["table1"]["precision"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(j["table1"]["dx_m"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(j["table1"]["dv_mps"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(j["table1"]["mean_particles"].get<double>(), 0.0);
+  EXPECT_NEAR(j["table2"]["ap"]["car"].get<double>(), 1.0, 1e-12);
+  EXPECT_NEAR(j["table2"]["recall"]["car"].get<double>(), 1.0, 1e-12);
+  EXPECT_NEAR(j["table2"]["precision"]["car"].get<double>(), 1.0, 1e-12);
+  EXPECT_DOUBLE_EQ(j["table2"]["ap"]["pedestrian"].get<double>(), 0.0);
+}
+
+TEST_F(DogmEvalTool, CorruptPredictionsAreRefusedWithOneLineAndNoMetrics) {
+  const fs::path pred = root_ / "corrupt.csv";
+  {
+    std::ofstream o(pred);
+    o << rdogm::eval::kObjectsCsvHeader << "\n"
+      << "sequence_1,100000000694,1,abc,-152.4,0,0,4.5,1.8,0,car,1\n";
+  }
+  const fs::path out = root_ / "corrupt";
+  const RunResult r = run("--dataset " + dataset_.string() + " --predictions " + pred.string() +
+                              " --out " + out.string(),
+                          root_ / "corrupt.err");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(lines(r.err), 1u) << r.err;
+  EXPECT_NE(r.err.find("x_seq"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out / "metrics.json"));
+  EXPECT_FALSE(fs::exists(out / "objects.csv"));
+}
+
+TEST_F(DogmEvalTool, BadArgumentsExitTwoWithOneLine) {
+  const std::vector<std::string> bad = {
+      "--dataset " + dataset_.string() + " --mode fast --out " + (root_ / "b1").string(),
+      "--dataset " + (root_ / "nope").string() + " --out " + (root_ / "b2").string(),
+      "--dataset " + dataset_.string() + " --sequence sequence_9 --out " + (root_ / "b3").string(),
+      "--dataset " + dataset_.string(),
+      "--dataset " + dataset_.string() + " --objects-config " + (root_ / "none.yaml").string() +
+          " --out " + (root_ / "b5").string(),
+  };
+  for (std::size_t k = 0; k < bad.size(); ++k) {
+    const RunResult r = run(bad[k], root_ / "bad.err");
+    EXPECT_EQ(r.exit_code, 2) << bad[k];
+    EXPECT_EQ(lines(r.err), 1u) << bad[k] << ": " << r.err;
+  }
+  for (const char* d : {"b1", "b2", "b3", "b5"}) {
+    EXPECT_FALSE(fs::exists(root_ / d / "metrics.json")) << d;
+  }
+}
+
+}  // namespace
