@@ -30,12 +30,12 @@ score:                      # score = s·(1 − exp(−age/age_tau_s)) + (1 − 
   mass_tau: 20.0            # summed particle weight (sum of the cells' P(dyn))
   age_share: 0.1            # s (age is a weak, even inverted, cue in the simulation: docs/objects.md)
 
-classes:                    # first matching rule wins (docs/objects.md)
-  large_min_length_m: 6.0           # 1. length >= this → large_vehicle
-  pedestrian_max_speed_mps: 2.2     # 2. speed < this and length < pedestrian_max_length_m → pedestrian
-  pedestrian_max_length_m: 1.0
-  group_max_speed_mps: 2.2          # 3. speed < this and length < group_max_length_m → pedestrian_group
-  group_max_length_m: 3.0
+classes:                    # first matching rule wins (docs/objects.md); speed = track's smoothed speed
+  pedestrian_max_speed_mps: 2.5     # 1. speed < this and length < pedestrian_max_length_m → pedestrian
+  pedestrian_max_length_m: 1.2
+  group_max_speed_mps: 2.5          # 2. speed < this and length < group_max_length_m → pedestrian_group
+  group_max_length_m: 30.0          #    (slow clusters are inflated by nearby false dynamic cells)
+  large_min_length_m: 10.0          # 3. length >= this → large_vehicle
   two_wheeler_max_length_m: 2.6     # 4. length < this and width < two_wheeler_max_width_m → two_wheeler
   two_wheeler_max_width_m: 1.2
                                     # 5. otherwise car

@@ -7,7 +7,7 @@
 
 namespace rdogm::dogm {
 
-/// First matching rule of ObjectClassParams (large → pedestrian → group → two-wheeler → car).
+/// First matching rule of ObjectClassParams (pedestrian → group → large → two-wheeler → car).
 /// length_m ≥ width_m expected (swapped otherwise).
 ObjectClass classifyObject(double length_m, double width_m, double speed_mps,
                            const ObjectClassParams& p);

@@ -53,17 +53,17 @@ struct ObjectScoreParams {
 };
 
 /// Class rule from the track's smoothed extent and speed (first rule that matches wins):
-/// 1. length ≥ large_min_length_m → large_vehicle
-/// 2. speed < pedestrian_max_speed_mps and length < pedestrian_max_length_m → pedestrian
-/// 3. speed < group_max_speed_mps and length < group_max_length_m → pedestrian_group
+/// 1. speed < pedestrian_max_speed_mps and length < pedestrian_max_length_m → pedestrian
+/// 2. speed < group_max_speed_mps and length < group_max_length_m → pedestrian_group
+/// 3. length ≥ large_min_length_m → large_vehicle
 /// 4. length < two_wheeler_max_length_m and width < two_wheeler_max_width_m → two_wheeler
 /// 5. otherwise car.
 struct ObjectClassParams {
-  double large_min_length_m = 6.0;
-  double pedestrian_max_speed_mps = 2.2;
-  double pedestrian_max_length_m = 1.0;
-  double group_max_speed_mps = 2.2;
-  double group_max_length_m = 3.0;
+  double large_min_length_m = 10.0;
+  double pedestrian_max_speed_mps = 2.5;
+  double pedestrian_max_length_m = 1.2;
+  double group_max_speed_mps = 2.5;
+  double group_max_length_m = 30.0;
   double two_wheeler_max_length_m = 2.6;
   double two_wheeler_max_width_m = 1.2;
 };
