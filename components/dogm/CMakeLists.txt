@@ -13,3 +13,13 @@ target_include_directories(rdogm_dogm_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/in
 target_link_libraries(rdogm_dogm_core PUBLIC rdogm_common Eigen3::Eigen PRIVATE yaml-cpp)
 target_compile_options(rdogm_dogm_core PRIVATE ${RDOGM_WARNINGS} -fno-math-errno)
 target_compile_features(rdogm_dogm_core PUBLIC cxx_std_17)
+
+# dogm_bench (issue 9): Google Benchmark, never run by ctest.
+if(RDOGM_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_executable(dogm_bench bench/dogm_bench.cpp)
+  target_link_libraries(dogm_bench PRIVATE rdogm_dogm_core benchmark::benchmark)
+  target_compile_options(dogm_bench PRIVATE ${RDOGM_WARNINGS})
+  target_compile_definitions(dogm_bench PRIVATE
+    RDOGM_BENCH_CONFIG="${PROJECT_SOURCE_DIR}/config/dogm.yaml")
+endif()

@@ -11,7 +11,7 @@ void CellGrid::resize(int width, int height) {
   const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
   for (auto* v : {&p_unknown, &p_free, &p_static, &p_dynamic}) v->assign(n, 0.0f);
   for (auto* v : {&free_run, &static_run, &free_before}) v->assign(n, 0);
-  scratch_f_.assign(n, 0.0f);
+  for (auto& v : scratch4_) v.assign(n, 0.0f);
   scratch_u8_.assign(n, 0);
   fillUnknown();
 }
@@ -24,10 +24,6 @@ void CellGrid::fillUnknown() {
   std::fill(free_run.begin(), free_run.end(), 0);
   std::fill(static_run.begin(), static_run.end(), 0);
   std::fill(free_before.begin(), free_before.end(), 0);
-}
-
-int CellGrid::argmax(int cell) const {
-  return argmax4(p_unknown[cell], p_free[cell], p_static[cell], p_dynamic[cell]);
 }
 
 template <typename T>
@@ -58,10 +54,81 @@ void CellGrid::shiftArray(std::vector<T>& a, std::vector<T>& scratch, int dcol, 
 
 void CellGrid::shift(int dcol, int drow) {
   if (dcol == 0 && drow == 0) return;
-  shiftArray(p_unknown, scratch_f_, dcol, drow, 1.0f);
-  shiftArray(p_free, scratch_f_, dcol, drow, 0.0f);
-  shiftArray(p_static, scratch_f_, dcol, drow, 0.0f);
-  shiftArray(p_dynamic, scratch_f_, dcol, drow, 0.0f);
+  shiftArray(p_unknown, scratch4_[0], dcol, drow, 1.0f);
+  shiftArray(p_free, scratch4_[0], dcol, drow, 0.0f);
+  shiftArray(p_static, scratch4_[0], dcol, drow, 0.0f);
+  shiftArray(p_dynamic, scratch4_[0], dcol, drow, 0.0f);
+  shiftArray(free_run, scratch_u8_, dcol, drow, std::uint8_t{0});
+  shiftArray(static_run, scratch_u8_, dcol, drow, std::uint8_t{0});
+  shiftArray(free_before, scratch_u8_, dcol, drow, std::uint8_t{0});
+}
+
+void CellGrid::decay(float uf, float us, float ud) {
+  const std::size_t n = p_unknown.size();
+  float* pu = p_unknown.data();
+  float* pf = p_free.data();
+  float* ps = p_static.data();
+  float* pd = p_dynamic.data();
+  const float kf = 1.0f - uf, ks = 1.0f - us, kd = 1.0f - ud;
+  for (std::size_t c = 0; c < n; ++c) {  // branch-free, vectorised
+    const float f = pf[c], s = ps[c], d = pd[c];
+    pu[c] += uf * f + us * s + ud * d;
+    pf[c] = kf * f;
+    ps[c] = ks * s;
+    pd[c] = kd * d;
+  }
+}
+
+void CellGrid::decayAndShift(float uf, float us, float ud, int dcol, int drow) {
+  if (dcol == 0 && drow == 0) {
+    decay(uf, us, ud);
+    return;
+  }
+  // One pass: read the old cell (c + dcol, r + drow), decay it exactly as decay() does, write the
+  // new cell; entering cells are unknown. Same values as decay() followed by shift().
+  const int w = width_, h = height_;
+  const float kf = 1.0f - uf, ks = 1.0f - us, kd = 1.0f - ud;
+  const int c0 = std::max(0, -dcol);
+  const int c1 = std::min(w, w - dcol);
+  for (int r = 0; r < h; ++r) {
+    const std::size_t row = static_cast<std::size_t>(r) * w;
+    float* __restrict du = scratch4_[0].data() + row;
+    float* __restrict df = scratch4_[1].data() + row;
+    float* __restrict ds = scratch4_[2].data() + row;
+    float* __restrict dd = scratch4_[3].data() + row;
+    const int src_r = r + drow;
+    if (src_r < 0 || src_r >= h || c1 <= c0) {
+      std::fill(du, du + w, 1.0f);
+      std::fill(df, df + w, 0.0f);
+      std::fill(ds, ds + w, 0.0f);
+      std::fill(dd, dd + w, 0.0f);
+      continue;
+    }
+    const std::size_t src = static_cast<std::size_t>(src_r) * w + dcol;
+    const float* __restrict su = p_unknown.data() + src;
+    const float* __restrict sf = p_free.data() + src;
+    const float* __restrict ss = p_static.data() + src;
+    const float* __restrict sd = p_dynamic.data() + src;
+    std::fill(du, du + c0, 1.0f);
+    std::fill(df, df + c0, 0.0f);
+    std::fill(ds, ds + c0, 0.0f);
+    std::fill(dd, dd + c0, 0.0f);
+    for (int c = c0; c < c1; ++c) {
+      const float f = sf[c], s = ss[c], d = sd[c];
+      du[c] = su[c] + (uf * f + us * s + ud * d);
+      df[c] = kf * f;
+      ds[c] = ks * s;
+      dd[c] = kd * d;
+    }
+    std::fill(du + c1, du + w, 1.0f);
+    std::fill(df + c1, df + w, 0.0f);
+    std::fill(ds + c1, ds + w, 0.0f);
+    std::fill(dd + c1, dd + w, 0.0f);
+  }
+  p_unknown.swap(scratch4_[0]);
+  p_free.swap(scratch4_[1]);
+  p_static.swap(scratch4_[2]);
+  p_dynamic.swap(scratch4_[3]);
   shiftArray(free_run, scratch_u8_, dcol, drow, std::uint8_t{0});
   shiftArray(static_run, scratch_u8_, dcol, drow, std::uint8_t{0});
   shiftArray(free_before, scratch_u8_, dcol, drow, std::uint8_t{0});

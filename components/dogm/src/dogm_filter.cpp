@@ -129,11 +129,9 @@ void DogmFilter::followEgo(const EgoState& ego, int& dcol, int& drow) {
   const long long lim = std::max(geom_.width, geom_.height);
   dcol = static_cast<int>(std::clamp(dc, -lim, lim));
   drow = static_cast<int>(std::clamp(dr, -lim, lim));
-  cells_.shift(dcol, drow);
 }
 
 void DogmFilter::predict(double dt_s, const EgoState& ego) {
-  const int nc = geom_.numCells();
   const auto& pp = p_.particles;
   // Eq. 17 in cells without particles: no velocity information, P(v != 0) = P(v = 0) = 0.
   const OccupancyPrediction::Decay decay = prediction_.decay(dt_s);
@@ -155,16 +153,25 @@ void DogmFilter::predict(double dt_s, const EgoState& ego) {
     saved_state_[4 * k + 2] = ps[c];
     saved_state_[4 * k + 3] = pd[c];
   }
-  if (dt_s > 0.0) {
-    const float kf = 1.0f - uf, ks = 1.0f - us, kd = 1.0f - ud;
-    for (int c = 0; c < nc; ++c) {
-      const float f = pf[c], s = ps[c], d = pd[c];
-      pu[c] += uf * f + us * s + ud * d;
-      pf[c] = kf * f;
-      ps[c] = ks * s;
-      pd[c] = kd * d;
+  // The grid follows the ego vehicle (whole cells). The shift is fused with the eq. 17 pass: one
+  // read and one write of the four arrays instead of two of each.
+  int dcol = 0, drow = 0;
+  followEgo(ego, dcol, drow);
+  if (dcol != 0 || drow != 0) {
+    if (dt_s > 0.0) {
+      cells_.decayAndShift(uf, us, ud, dcol, drow);
+    } else {
+      cells_.shift(dcol, drow);
     }
+  } else if (dt_s > 0.0) {
+    cells_.decay(uf, us, ud);
   }
+  // The shift swaps the cell buffers: take the pointers again.
+  pu = cells_.p_unknown.data();
+  pf = cells_.p_free.data();
+  ps = cells_.p_static.data();
+  pd = cells_.p_dynamic.data();
+  const int w = geom_.width, h = geom_.height;
   // Cells with particles: P(v != 0) from their mean velocity; the dynamic mass moves with them.
   prev_particle_cells_.clear();
   const std::size_t n = particles_.size();
@@ -187,11 +194,15 @@ void DogmFilter::predict(double dt_s, const EgoState& ego) {
       const float w = static_cast<float>(y[kD] / static_cast<double>(e - b));
       for (std::size_t k = b; k < e; ++k) particles_.weight[k] = w;
     }
-    pu[c] = static_cast<float>(y[kU]);
-    pf[c] = static_cast<float>(y[kF]);
-    ps[c] = static_cast<float>(y[kS]);
-    pd[c] = 0.0f;  // carried by the particles now
     prev_particle_cells_.push_back(c);
+    // The cell's place after the shift (a cell that left the grid has no state to keep).
+    const int col = c % w - dcol, row = c / w - drow;
+    if (col < 0 || row < 0 || col >= w || row >= h) continue;
+    const int cn = row * w + col;
+    pu[cn] = static_cast<float>(y[kU]);
+    pf[cn] = static_cast<float>(y[kF]);
+    ps[cn] = static_cast<float>(y[kS]);
+    pd[cn] = 0.0f;  // carried by the particles now
   }
   // Constant-velocity motion (world frame).
   for (std::size_t k = 0; k < n; ++k) {
@@ -199,14 +210,7 @@ void DogmFilter::predict(double dt_s, const EgoState& ego) {
                  pp.max_speed_mps, rng_, particles_.x_m[k], particles_.y_m[k], particles_.vx_mps[k],
                  particles_.vy_mps[k]);
   }
-  // The grid follows the ego vehicle; particles leaving it are dropped.
-  int dcol = 0, drow = 0;
-  followEgo(ego, dcol, drow);
-  // The shift swaps the cell buffers: take the pointers again.
-  pu = cells_.p_unknown.data();
-  pf = cells_.p_free.data();
-  ps = cells_.p_static.data();
-  pd = cells_.p_dynamic.data();
+  // Particles leaving the grid are dropped.
   for (std::size_t k = 0; k < n; ++k) {
     particles_.cell[k] = geom_.cellIndex(particles_.x_m[k], particles_.y_m[k]);
   }
@@ -244,7 +248,6 @@ void DogmFilter::predict(double dt_s, const EgoState& ego) {
     i = e;
   }
   // Cells the particles left: their dynamic part is no longer known.
-  const int w = geom_.width, h = geom_.height;
   for (const std::int32_t old_c : prev_particle_cells_) {
     const int col = old_c % w - dcol;
     const int row = old_c / w - drow;

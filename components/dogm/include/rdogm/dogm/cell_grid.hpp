@@ -12,39 +12,6 @@ namespace rdogm::dogm {
 /// Index of each state in the four-vectors used throughout the core (eq. 13 order).
 enum StateIndex : int { kU = 0, kF = 1, kS = 2, kD = 3 };
 
-class CellGrid {
- public:
-  void resize(int width, int height);
-  /// Every cell unknown (P(unk) = 1), history cleared.
-  void fillUnknown();
-  /// Moves the content so that new cell (c, r) holds old cell (c + dcol, r + drow); cells that
-  /// enter the window are unknown with an empty history. Reuses a scratch buffer (no allocation
-  /// once warmed up).
-  void shift(int dcol, int drow);
-
-  int width() const { return width_; }
-  int height() const { return height_; }
-  int numCells() const { return width_ * height_; }
-
-  // Dense state, each in [0, 1], the four summing to 1 per cell.
-  std::vector<float> p_unknown, p_free, p_static, p_dynamic;
-  // Radar-Dynablox history (counts of consecutive observed cycles, saturating at 255).
-  std::vector<std::uint8_t> free_run;     ///< consecutive cycles of high-confidence free space
-  std::vector<std::uint8_t> static_run;   ///< consecutive cycles classified static
-  std::vector<std::uint8_t> free_before;  ///< free_run when the current static run started
-
-  /// argmax of the four states of a cell (ties: the lower index, unknown first).
-  int argmax(int cell) const;
-
- private:
-  template <typename T>
-  void shiftArray(std::vector<T>& a, std::vector<T>& scratch, int dcol, int drow, T fill);
-  int width_ = 0;
-  int height_ = 0;
-  std::vector<float> scratch_f_;
-  std::vector<std::uint8_t> scratch_u8_;
-};
-
 /// argmax of a four-vector (ties: lower index).
 inline int argmax4(double u, double f, double s, double d) {
   int best = kU;
@@ -60,5 +27,45 @@ inline int argmax4(double u, double f, double s, double d) {
   if (d > v) best = kD;
   return best;
 }
+
+class CellGrid {
+ public:
+  void resize(int width, int height);
+  /// Every cell unknown (P(unk) = 1), history cleared.
+  void fillUnknown();
+  /// Moves the content so that new cell (c, r) holds old cell (c + dcol, r + drow); cells that
+  /// enter the window are unknown with an empty history. Reuses a scratch buffer (no allocation
+  /// once warmed up).
+  void shift(int dcol, int drow);
+  /// Eq. 17 for cells without velocity information (the transition to unknown over one step:
+  /// free/static/dynamic -> unknown with probabilities uf/us/ud) applied to every cell.
+  void decay(float uf, float us, float ud);
+  /// decay() then shift(dcol, drow) in one pass over the arrays (same values, half the traffic).
+  void decayAndShift(float uf, float us, float ud, int dcol, int drow);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  int numCells() const { return width_ * height_; }
+
+  // Dense state, each in [0, 1], the four summing to 1 per cell.
+  std::vector<float> p_unknown, p_free, p_static, p_dynamic;
+  // Radar-Dynablox history (counts of consecutive observed cycles, saturating at 255).
+  std::vector<std::uint8_t> free_run;     ///< consecutive cycles of high-confidence free space
+  std::vector<std::uint8_t> static_run;   ///< consecutive cycles classified static
+  std::vector<std::uint8_t> free_before;  ///< free_run when the current static run started
+
+  /// argmax of the four states of a cell (ties: the lower index, unknown first).
+  int argmax(int cell) const {
+    return argmax4(p_unknown[cell], p_free[cell], p_static[cell], p_dynamic[cell]);
+  }
+
+ private:
+  template <typename T>
+  void shiftArray(std::vector<T>& a, std::vector<T>& scratch, int dcol, int drow, T fill);
+  int width_ = 0;
+  int height_ = 0;
+  std::vector<float> scratch4_[4];
+  std::vector<std::uint8_t> scratch_u8_;
+};
 
 }  // namespace rdogm::dogm
