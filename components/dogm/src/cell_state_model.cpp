@@ -76,8 +76,9 @@ State4 CellStateModel::cellVector(MeasClass cls, double d_m, double p_moving,
   }
 }
 
-void CellStateModel::compute(MeasurementGrid& meas, const DetectionSet& dets, const CellGrid& grid,
-                             double vr_std_mps) {
+// flatten: cellVector / blendRcs / toMass inlined into the cell loop (same arithmetic).
+[[gnu::flatten]] void CellStateModel::compute(MeasurementGrid& meas, const DetectionSet& dets,
+                                              const CellGrid& grid, double vr_std_mps) {
   det_p_moving_.resize(dets.size());
   for (std::size_t i = 0; i < dets.size(); ++i) {
     det_p_moving_[i] = static_cast<float>(pMoving(dets.vr_mps[i], vr_std_mps));
