@@ -1,0 +1,275 @@
+// Faults over loopback DDS (issue 10), the components as separate processes:
+// 1. dogm_node killed with SIGKILL mid-sequence and restarted while dogm_bridge keeps publishing:
+//    the exporter keeps running and keeps its map file, the bridge finishes the sequence (its
+//    lossless writer stalls on the dead reader until the participant lease runs out, then goes on
+//    with the new node), and the restarted node publishes valid grids, one per scan it received.
+// 2. Bridge faster than the node (--rate 0 against a 200 m grid): every scan is processed (bridge
+//    published == node scans == node grids == scans of the sequence), resident memory bounded.
+// Late joiners of rt/dogm/occupancy and rt/static_map/octomap are pinned elsewhere
+// (docs/reliability.md).
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+
+#include <octomap/OcTree.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "../common/process.hpp"
+#include "../dds/dds_test_util.hpp"
+#include "rdogm/convert/convert.hpp"
+#include "rdogm/dds/endpoint.hpp"
+#include "rdogm/dds/topics.hpp"
+#include "rdogm_msgs/msg/DynamicGridPubSubTypes.h"
+
+namespace fs = std::filesystem;
+namespace topics = rdogm::dds::topics;
+using namespace std::chrono_literals;
+
+namespace {
+
+std::string bin(const std::string& name) { return std::string(RDOGM_BIN_DIR) + "/" + name; }
+
+/// Empty when every cell's probabilities are in [0, 1] and sum to 1 within the uint8 quantisation.
+std::string gridProblem(const rdogm::GridSnapshot& g) {
+  const std::size_t n = static_cast<std::size_t>(g.width) * static_cast<std::size_t>(g.height);
+  if (n == 0 || g.p_unknown.size() != n) return "size";
+  for (std::size_t i = 0; i < n; ++i) {
+    const float s = g.p_unknown[i] + g.p_free[i] + g.p_static[i] + g.p_dynamic[i];
+    if (std::fabs(s - 1.0f) > 2.0f / 255.0f)
+      return "cell " + std::to_string(i) + " sums to " + std::to_string(s);
+  }
+  return "";
+}
+
+/// True while the child has not exited; does not reap it (waitProcess still gets its status).
+bool running(pid_t pid) {
+  siginfo_t info{};
+  return waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 &&
+         info.si_pid == 0;
+}
+
+/// "dogm_node: stopped: S scans, G grids" → {S, G}; {-1, -1} when absent.
+std::pair<long, long> nodeTotals(const std::string& log) {
+  std::smatch m;
+  static const std::regex re("stopped: ([0-9]+) scans, ([0-9]+) grids");
+  if (!std::regex_search(log, m, re)) return {-1, -1};
+  return {std::stol(m[1]), std::stol(m[2])};
+}
+
+/// "dogm_bridge: done: N scans published" → N; -1 when absent.
+long bridgePublished(const std::string& log) {
+  std::smatch m;
+  static const std::regex re("done: ([0-9]+) scans published");
+  return std::regex_search(log, m, re) ? std::stol(m[1]) : -1;
+}
+
+/// "dogm_bridge: sequence_1: N scans" → N.
+long bridgeTotal(const std::string& log) {
+  std::smatch m;
+  static const std::regex re("sequence_1: ([0-9]+) scans, rate");
+  return std::regex_search(log, m, re) ? std::stol(m[1]) : -1;
+}
+
+long rssKb(pid_t pid, const char* field) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  const std::string key = std::string(field) + ":";
+  while (std::getline(in, line)) {
+    if (line.rfind(key, 0) == 0) return std::stol(line.substr(key.size()));
+  }
+  return -1;
+}
+
+class Faults : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = rdogm::test::makeTempDir("rdogm_faults");
+    domain_ = std::to_string(rdogm::test::testDomain());
+  }
+  void TearDown() override {
+    for (pid_t p : pids_) {
+      if (p > 0 && running(p)) {
+        kill(p, SIGKILL);
+        rdogm::test::waitProcess(p, 5s);
+      }
+    }
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  pid_t start(std::vector<std::string> args, const std::string& log) {
+    args[0] = bin(args[0]);
+    const pid_t p = rdogm::test::spawnProcess(args, dir_ / log);
+    pids_.push_back(p);
+    return p;
+  }
+  std::string log(const std::string& name) const { return rdogm::test::readFile(dir_ / name); }
+  fs::path simulate(double duration_s) {
+    const fs::path ds = dir_ / "dataset";
+    const pid_t p = start({"dogm_sim", "--scenario", "crossing_vehicle", "--duration",
+                           std::to_string(duration_s), "--out", ds.string()},
+                          "sim.log");
+    EXPECT_EQ(rdogm::test::waitProcess(p, 120s), 0) << log("sim.log");
+    return ds;
+  }
+  std::vector<std::string> node(const std::vector<std::string>& extra = {}) const {
+    std::vector<std::string> a{"dogm_node", "--domain", domain_, "--log-period", "0.5"};
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  }
+
+  fs::path dir_;
+  std::string domain_;
+  std::vector<pid_t> pids_;
+};
+
+TEST_F(Faults, NodeKilledMidSequenceAndRestartedRecoversAndTheExporterKeepsItsMap) {
+  const fs::path ds = simulate(10.0);
+  const fs::path bt = dir_ / "map.bt";
+  const pid_t exporter = start(
+      {"static_map_exporter", "--out", bt.string(), "--save-period", "1", "--domain", domain_},
+      "exporter.log");
+  pid_t node1 = start(node(), "node1.log");
+
+  rdogm::dds::ParticipantOptions o;
+  o.domain_id = rdogm::test::testDomain();
+  o.name = "faults_test";
+  rdogm::dds::Participant participant(o);
+  rdogm::dds::Reader<rdogm_msgs::msg::DynamicGridPubSubType> grids(participant, topics::kGrid,
+                                                                   topics::gridReaderAllQos());
+  ASSERT_TRUE(grids.waitForMatch(1, 20s)) << log("node1.log");
+  const pid_t bridge =
+      start({"dogm_bridge", "--dataset", ds.string(), "--sequence", "sequence_1", "--rate", "0.5",
+             "--wait-readers", "1", "--match-timeout", "60", "--domain", domain_},
+            "bridge.log");
+
+  rdogm_msgs::msg::DynamicGrid msg;
+  rdogm::GridSnapshot g;
+  std::int64_t last_before = 0;
+  int before = 0;
+  while (before < 40 && grids.takeWait(msg, 20s)) {
+    ASSERT_EQ(rdogm::convert::fromMsg(msg, g), "");
+    ASSERT_EQ(gridProblem(g), "") << "grid " << before;
+    last_before = g.timestamp_us;
+    ++before;
+  }
+  ASSERT_EQ(before, 40) << log("node1.log") << log("bridge.log");
+  kill(node1, SIGKILL);
+  EXPECT_EQ(rdogm::test::waitProcess(node1, 10s), 128 + SIGKILL);
+  // What was in flight from the dead node may still arrive; then nothing until the restart.
+  while (grids.takeWait(msg, 300ms)) {
+  }
+  EXPECT_TRUE(running(exporter)) << log("exporter.log");
+  EXPECT_TRUE(running(bridge)) << log("bridge.log");
+  // The exporter saves every second whether or not grids come: its file is there and loads.
+  std::this_thread::sleep_for(1500ms);
+  ASSERT_TRUE(fs::exists(bt)) << log("exporter.log");
+  {
+    octomap::OcTree t(0.1);
+    EXPECT_TRUE(t.readBinary(bt.string()));
+  }
+
+  const pid_t node2 = start(node(), "node2.log");
+  int after = 0, first_valid_after = -1;
+  std::int64_t prev = 0, first_after = 0;
+  bool increasing = true;
+  while (grids.takeWait(msg, 25s)) {
+    ASSERT_EQ(rdogm::convert::fromMsg(msg, g), "");
+    const std::string problem = gridProblem(g);
+    EXPECT_EQ(problem, "") << "grid " << after << " after the restart";
+    if (problem.empty() && first_valid_after < 0) first_valid_after = after;
+    if (after == 0) first_after = g.timestamp_us;
+    if (after > 0 && g.timestamp_us <= prev) increasing = false;
+    prev = g.timestamp_us;
+    ++after;
+    if (!running(bridge) && !grids.takeWait(msg, 0ms)) {
+      // drained after the bridge finished: one more short wait for the last acknowledged ones
+      while (grids.takeWait(msg, 1s)) ++after;
+      break;
+    }
+  }
+  const int bridge_rc = rdogm::test::waitProcess(bridge, 60s);
+  const std::string blog = log("bridge.log");
+  EXPECT_EQ(bridge_rc, 0) << blog;
+  const long total = bridgeTotal(blog), published = bridgePublished(blog);
+  EXPECT_EQ(published, total) << blog;
+
+  kill(node2, SIGTERM);
+  EXPECT_EQ(rdogm::test::waitProcess(node2, 20s), 0);
+  const auto [scans2, grids2] = nodeTotals(log("node2.log"));
+  std::printf(
+      "[ numbers  ] before kill %d grids (last %lld us); restarted node: %ld scans, %ld grids, "
+      "%d received here, first at %lld us; bridge %ld of %ld published\n",
+      before, static_cast<long long>(last_before), scans2, grids2, after,
+      static_cast<long long>(first_after), published, total);
+  EXPECT_EQ(first_valid_after, 0) << "the restarted node's first grid is already valid";
+  EXPECT_TRUE(increasing);
+  EXPECT_GT(first_after, last_before);
+  EXPECT_GE(after, 40) << "the restarted node processes the rest of the sequence";
+  EXPECT_EQ(scans2, grids2) << "one grid per scan received";
+  // Lost: only what was in flight at the kill (the bridge's 10-deep history for the dead reader
+  // and the dead node's 10-deep queue); the bridge stalls on the dead reader until its lease
+  // (10 s) runs out instead of publishing into the void.
+  EXPECT_LE(published - before - grids2, 20)
+      << "scans neither in a grid of node 1 we saw nor of node 2";
+  EXPECT_GE(grids2, after);
+  EXPECT_LE(grids2 - after, 5)
+      << "nearly every grid of the new node reached a reader matched early";
+
+  kill(exporter, SIGTERM);
+  EXPECT_EQ(rdogm::test::waitProcess(exporter, 20s), 0) << log("exporter.log");
+  const std::string elog = log("exporter.log");
+  EXPECT_EQ(elog.find("save failed"), std::string::npos) << elog;
+  EXPECT_EQ(elog.find("grid refused"), std::string::npos) << elog;
+  octomap::OcTree final_map(0.1);
+  EXPECT_TRUE(final_map.readBinary(bt.string()));
+}
+
+TEST_F(Faults, BridgeFasterThanASlowNodeLosesNothingAndMemoryStaysBounded) {
+  const fs::path ds = simulate(4.0);
+  const fs::path cfg = dir_ / "large_grid.yaml";
+  std::ofstream(cfg) << "grid: {size_m: 200.0, resolution_m: 0.2}\n";
+  const pid_t n = start(node({"--config", cfg.string()}), "node.log");
+  const pid_t bridge =
+      start({"dogm_bridge", "--dataset", ds.string(), "--sequence", "sequence_1", "--rate", "0",
+             "--wait-readers", "1", "--match-timeout", "60", "--domain", domain_},
+            "bridge.log");
+  // Sample the node's resident memory while the bridge pushes as fast as flow control lets it.
+  std::vector<long> rss;
+  while (running(bridge)) {
+    const long kb = rssKb(n, "VmRSS");
+    if (kb > 0) rss.push_back(kb);
+    std::this_thread::sleep_for(100ms);
+  }
+  const int bridge_rc = rdogm::test::waitProcess(bridge, 5s);
+  const std::string blog = log("bridge.log");
+  const long peak_kb = rssKb(n, "VmHWM");
+  kill(n, SIGTERM);
+  EXPECT_EQ(rdogm::test::waitProcess(n, 60s), 0) << log("node.log");
+  ASSERT_EQ(bridge_rc, 0) << blog;
+  const long total = bridgeTotal(blog), published = bridgePublished(blog);
+  const auto [scans, grids] = nodeTotals(log("node.log"));
+  ASSERT_GE(rss.size(), 4u) << "the run was too short to sample";
+  const long early_kb = rss[rss.size() / 4];
+  std::printf(
+      "[ numbers  ] 200 m grid, --rate 0: %ld scans in the sequence, %ld published, node %ld "
+      "scans / %ld grids; node RSS %ld kB at 1/4 of the run, peak %ld kB (%zu samples)\n",
+      total, published, scans, grids, early_kb, peak_kb, rss.size());
+  EXPECT_GT(total, 100);
+  EXPECT_EQ(published, total);
+  EXPECT_EQ(scans, total) << "every published scan reached the node";
+  EXPECT_EQ(grids, total) << "and became a grid";
+  EXPECT_NE(log("node.log").find("grid 1000 x 1000"), std::string::npos) << log("node.log");
+  // Bounded: a queue of every waiting scan would grow with the run; the node's history is 10.
+  EXPECT_LE(peak_kb - early_kb, 32 * 1024) << "node resident memory grew during the run";
+}
+
+}  // namespace
