@@ -209,7 +209,14 @@ DogmParams DogmParams::fromYamlFile(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw ConfigError("dogm config: '" + path + "' is not valid YAML: " + e.what());
   }
-  return fromYaml(root);
+  try {
+    return fromYaml(root);
+  } catch (const ConfigError& e) {
+    // Name the file too (issue 10: one line naming file and problem).
+    const std::string m = e.what(), prefix = "dogm config: ";
+    throw ConfigError(prefix + "'" + path + "': " +
+                      (m.rfind(prefix, 0) == 0 ? m.substr(prefix.size()) : m));
+  }
 }
 
 namespace {

@@ -79,7 +79,14 @@ StaticMapParams StaticMapParams::fromYamlFile(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw ConfigError("static_map config: '" + path + "': " + e.what());
   }
-  return fromYaml(root);
+  try {
+    return fromYaml(root);
+  } catch (const ConfigError& e) {
+    // Name the file too (issue 10: one line naming file and problem).
+    const std::string m = e.what(), prefix = "static_map config: ";
+    throw ConfigError(prefix + "'" + path + "': " +
+                      (m.rfind(prefix, 0) == 0 ? m.substr(prefix.size()) : m));
+  }
 }
 
 StaticMapParams StaticMapParams::fromYaml(const YAML::Node& root) {
