@@ -89,7 +89,7 @@ class BadInput : public ::testing::Test {
   int runs_ = 0;
 };
 
-TEST_F(BadInput, WrongTypedYamlValueExits2NamingTheKeyAndWritesNothing) {
+TEST_F(BadInput, WrongTypedYamlValueExits2NamingFileAndKeyAndWritesNothing) {
   const fs::path node_cfg = write("dogm_wt.yaml", "grid: {size_m: [100, 200]}\n");
   const fs::path node_str = write("dogm_str.yaml", "grid:\n  resolution_m: fine\n");
   const fs::path map_cfg = write("map_wt.yaml", "map: {resolution_m: {a: 1}}\n");
@@ -111,6 +111,16 @@ TEST_F(BadInput, WrongTypedYamlValueExits2NamingTheKeyAndWritesNothing) {
   expectRefused(
       run({"dogm_sim", "--scenario", "urban", "--config", sim_cfg.string(), "--out", out}),
       "dogm_sim", "duration_s", "dogm_sim string for a number");
+  // The line names the file as well as the key.
+  for (const fs::path& f : {node_cfg, map_cfg}) {
+    const std::string exe = f == node_cfg ? "dogm_node" : "static_map_exporter";
+    std::vector<std::string> args{exe, "--config", f.string(), "--domain", domainArg()};
+    if (f == map_cfg) args.insert(args.end(), {"--out", bt});
+    expectRefused(run(args), exe, f.string(), exe + " wrong type names the file");
+  }
+  expectRefused(
+      run({"dogm_sim", "--scenario", "urban", "--config", sim_cfg.string(), "--out", out}),
+      "dogm_sim", sim_cfg.string(), "dogm_sim wrong type names the file");
   EXPECT_EQ(strayFiles(inputs), std::vector<std::string>{});
 }
 
