@@ -181,7 +181,9 @@ TEST_F(Faults, NodeKilledMidSequenceAndRestartedRecoversAndTheExporterKeepsItsMa
   int after = 0, first_valid_after = -1;
   std::int64_t prev = 0, first_after = 0;
   bool increasing = true;
-  while (grids.takeWait(msg, 25s)) {
+  // Every grid until the bridge has finished (it waits for the acknowledgement of its last scan)
+  // and then 2 s without a new one.
+  while (grids.takeWait(msg, running(bridge) ? 25s : 2s)) {
     ASSERT_EQ(rdogm::convert::fromMsg(msg, g), "");
     const std::string problem = gridProblem(g);
     EXPECT_EQ(problem, "") << "grid " << after << " after the restart";
@@ -190,11 +192,6 @@ TEST_F(Faults, NodeKilledMidSequenceAndRestartedRecoversAndTheExporterKeepsItsMa
     if (after > 0 && g.timestamp_us <= prev) increasing = false;
     prev = g.timestamp_us;
     ++after;
-    if (!running(bridge) && !grids.takeWait(msg, 0ms)) {
-      // drained after the bridge finished: one more short wait for the last acknowledged ones
-      while (grids.takeWait(msg, 1s)) ++after;
-      break;
-    }
   }
   const int bridge_rc = rdogm::test::waitProcess(bridge, 60s);
   const std::string blog = log("bridge.log");
