@@ -51,6 +51,13 @@ std::string gridProblem(const rdogm::GridSnapshot& g) {
 }
 
 /// True while the child has not exited; does not reap it (waitProcess still gets its status).
+/// Cells where unknown is not the likely state (p_unknown < 0.5).
+long knownCells(const rdogm::GridSnapshot& g) {
+  long n = 0;
+  for (float u : g.p_unknown) n += u < 0.5f ? 1 : 0;
+  return n;
+}
+
 bool running(pid_t pid) {
   siginfo_t info{};
   return waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 &&
@@ -154,11 +161,13 @@ TEST_F(Faults, NodeKilledMidSequenceAndRestartedRecoversAndTheExporterKeepsItsMa
   rdogm_msgs::msg::DynamicGrid msg;
   rdogm::GridSnapshot g;
   std::int64_t last_before = 0;
+  long known_before = 0;
   int before = 0;
   while (before < 40 && grids.takeWait(msg, 20s)) {
     ASSERT_EQ(rdogm::convert::fromMsg(msg, g), "");
     ASSERT_EQ(gridProblem(g), "") << "grid " << before;
     last_before = g.timestamp_us;
+    known_before = knownCells(g);
     ++before;
   }
   ASSERT_EQ(before, 40) << log("node1.log") << log("bridge.log");
@@ -178,7 +187,7 @@ TEST_F(Faults, NodeKilledMidSequenceAndRestartedRecoversAndTheExporterKeepsItsMa
   }
 
   const pid_t node2 = start(node(), "node2.log");
-  int after = 0, first_valid_after = -1;
+  int after = 0, first_valid_after = -1, recovered_at = -1;
   std::int64_t prev = 0, first_after = 0;
   bool increasing = true;
   // Every grid until the bridge has finished (it waits for the acknowledgement of its last scan)
@@ -189,6 +198,7 @@ TEST_F(Faults, NodeKilledMidSequenceAndRestartedRecoversAndTheExporterKeepsItsMa
     EXPECT_EQ(problem, "") << "grid " << after << " after the restart";
     if (problem.empty() && first_valid_after < 0) first_valid_after = after;
     if (after == 0) first_after = g.timestamp_us;
+    if (recovered_at < 0 && 10 * knownCells(g) >= 8 * known_before) recovered_at = after;
     if (after > 0 && g.timestamp_us <= prev) increasing = false;
     prev = g.timestamp_us;
     ++after;
@@ -208,6 +218,14 @@ TEST_F(Faults, NodeKilledMidSequenceAndRestartedRecoversAndTheExporterKeepsItsMa
       before, static_cast<long long>(last_before), scans2, grids2, after,
       static_cast<long long>(first_after), published, total);
   EXPECT_EQ(first_valid_after, 0) << "the restarted node's first grid is already valid";
+  // Recovered: the restarted node knows (p_unknown < 0.5) at least 80 % as many cells as the
+  // killed one did at its last grid, within 40 scans (8 per radar).
+  std::printf(
+      "[ numbers  ] known cells: %ld at the kill; 80 %% of it reached at grid %d after the "
+      "restart\n",
+      known_before, recovered_at);
+  EXPECT_GE(recovered_at, 0);
+  EXPECT_LE(recovered_at, 40);
   EXPECT_TRUE(increasing);
   EXPECT_GT(first_after, last_before);
   EXPECT_GE(after, 40) << "the restarted node processes the rest of the sequence";
