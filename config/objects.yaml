@@ -35,7 +35,7 @@ classes:                    # first matching rule wins (docs/objects.md); speed 
   pedestrian_max_length_m: 1.2
   group_max_speed_mps: 2.5          # 2. speed < this and length < group_max_length_m → pedestrian_group
   group_max_length_m: 30.0          #    (slow clusters are inflated by nearby false dynamic cells)
-  large_min_length_m: 10.0          # 3. length >= this → large_vehicle
+  large_min_length_m: 14.0          # 3. length >= this → large_vehicle (car clusters reach 5-25 m: smear)
   two_wheeler_max_length_m: 2.6     # 4. length < this and width < two_wheeler_max_width_m → two_wheeler
   two_wheeler_max_width_m: 1.2
                                     # 5. otherwise car

@@ -137,7 +137,7 @@ TEST_F(DogmEvalTool, MetricsJsonHasExactlyTheSchemaKeysAndFractionsInUnitRange) 
   }
 }
 
-// Measured (docs/evaluation.md): recall ≈ 0.90, precision ≈ 0.43, Δx ≈ 0.6 m, Δv ≈ 0.5 m/s,
+// Measured (docs/evaluation.md): recall ≈ 0.90, precision ≈ 0.48, Δx ≈ 0.6 m, Δv ≈ 0.5 m/s,
 // ≈ 5 300 particles. Asserted with margin below what it reliably does.
 TEST_F(DogmEvalTool, CrossingVehicleRadarCentricTableOne) {
   const nlohmann::json t1 = readJson(root_ / "rc" / "metrics.json")["table1"];

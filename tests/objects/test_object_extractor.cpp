@@ -208,8 +208,8 @@ TEST(ObjectClassRule, TypicalExtentsAndSpeeds) {
   // length, width, speed → class (true extents and the partial extents radar sees).
   EXPECT_EQ(classifyObject(4.5, 1.8, 8.3, c), ObjectClass::kCar);
   EXPECT_EQ(classifyObject(3.2, 1.6, 12.0, c), ObjectClass::kCar);
-  EXPECT_EQ(classifyObject(10.0, 2.5, 8.0, c), ObjectClass::kLargeVehicle);
-  EXPECT_EQ(classifyObject(12.0, 2.5, 5.0, c), ObjectClass::kLargeVehicle);
+  EXPECT_EQ(classifyObject(15.0, 2.5, 8.0, c), ObjectClass::kLargeVehicle);  // bus + smear
+  EXPECT_EQ(classifyObject(9.0, 2.5, 8.0, c), ObjectClass::kCar);  // a smeared car cluster
   EXPECT_EQ(classifyObject(1.8, 0.6, 5.0, c), ObjectClass::kTwoWheeler);
   EXPECT_EQ(classifyObject(2.2, 0.8, 12.0, c), ObjectClass::kTwoWheeler);
   EXPECT_EQ(classifyObject(0.5, 0.5, 1.3, c), ObjectClass::kPedestrian);

@@ -59,7 +59,7 @@ struct ObjectScoreParams {
 /// 4. length < two_wheeler_max_length_m and width < two_wheeler_max_width_m → two_wheeler
 /// 5. otherwise car.
 struct ObjectClassParams {
-  double large_min_length_m = 10.0;
+  double large_min_length_m = 14.0;
   double pedestrian_max_speed_mps = 2.5;
   double pedestrian_max_length_m = 1.2;
   double group_max_speed_mps = 2.5;
