@@ -63,12 +63,30 @@ void CellGrid::shift(int dcol, int drow) {
   shiftArray(free_before, scratch_u8_, dcol, drow, std::uint8_t{0});
 }
 
+namespace {
+// Eq. 17 for cells without velocity information over one row; restrict parameters so the loop is
+// vectorised without run-time alias checks.
+void decayRow(const float* __restrict su, const float* __restrict sf, const float* __restrict ss,
+              const float* __restrict sd, float* __restrict du, float* __restrict df,
+              float* __restrict ds, float* __restrict dd, std::size_t n, float uf, float us,
+              float ud) {
+  const float kf = 1.0f - uf, ks = 1.0f - us, kd = 1.0f - ud;
+  for (std::size_t c = 0; c < n; ++c) {
+    const float f = sf[c], s = ss[c], d = sd[c];
+    du[c] = su[c] + (uf * f + us * s + ud * d);
+    df[c] = kf * f;
+    ds[c] = ks * s;
+    dd[c] = kd * d;
+  }
+}
+}  // namespace
+
 void CellGrid::decay(float uf, float us, float ud) {
   const std::size_t n = p_unknown.size();
-  float* pu = p_unknown.data();
-  float* pf = p_free.data();
-  float* ps = p_static.data();
-  float* pd = p_dynamic.data();
+  float* __restrict pu = p_unknown.data();
+  float* __restrict pf = p_free.data();
+  float* __restrict ps = p_static.data();
+  float* __restrict pd = p_dynamic.data();
   const float kf = 1.0f - uf, ks = 1.0f - us, kd = 1.0f - ud;
   for (std::size_t c = 0; c < n; ++c) {  // branch-free, vectorised
     const float f = pf[c], s = ps[c], d = pd[c];
@@ -87,15 +105,14 @@ void CellGrid::decayAndShift(float uf, float us, float ud, int dcol, int drow) {
   // One pass: read the old cell (c + dcol, r + drow), decay it exactly as decay() does, write the
   // new cell; entering cells are unknown. Same values as decay() followed by shift().
   const int w = width_, h = height_;
-  const float kf = 1.0f - uf, ks = 1.0f - us, kd = 1.0f - ud;
   const int c0 = std::max(0, -dcol);
   const int c1 = std::min(w, w - dcol);
   for (int r = 0; r < h; ++r) {
     const std::size_t row = static_cast<std::size_t>(r) * w;
-    float* __restrict du = scratch4_[0].data() + row;
-    float* __restrict df = scratch4_[1].data() + row;
-    float* __restrict ds = scratch4_[2].data() + row;
-    float* __restrict dd = scratch4_[3].data() + row;
+    float* du = scratch4_[0].data() + row;
+    float* df = scratch4_[1].data() + row;
+    float* ds = scratch4_[2].data() + row;
+    float* dd = scratch4_[3].data() + row;
     const int src_r = r + drow;
     if (src_r < 0 || src_r >= h || c1 <= c0) {
       std::fill(du, du + w, 1.0f);
@@ -105,21 +122,16 @@ void CellGrid::decayAndShift(float uf, float us, float ud, int dcol, int drow) {
       continue;
     }
     const std::size_t src = static_cast<std::size_t>(src_r) * w + dcol;
-    const float* __restrict su = p_unknown.data() + src;
-    const float* __restrict sf = p_free.data() + src;
-    const float* __restrict ss = p_static.data() + src;
-    const float* __restrict sd = p_dynamic.data() + src;
+    const float* su = p_unknown.data() + src;
+    const float* sf = p_free.data() + src;
+    const float* ss = p_static.data() + src;
+    const float* sd = p_dynamic.data() + src;
     std::fill(du, du + c0, 1.0f);
     std::fill(df, df + c0, 0.0f);
     std::fill(ds, ds + c0, 0.0f);
     std::fill(dd, dd + c0, 0.0f);
-    for (int c = c0; c < c1; ++c) {
-      const float f = sf[c], s = ss[c], d = sd[c];
-      du[c] = su[c] + (uf * f + us * s + ud * d);
-      df[c] = kf * f;
-      ds[c] = ks * s;
-      dd[c] = kd * d;
-    }
+    decayRow(su + c0, sf + c0, ss + c0, sd + c0, du + c0, df + c0, ds + c0, dd + c0,
+             static_cast<std::size_t>(c1 - c0), uf, us, ud);
     std::fill(du + c1, du + w, 1.0f);
     std::fill(df + c1, df + w, 0.0f);
     std::fill(ds + c1, ds + w, 0.0f);
