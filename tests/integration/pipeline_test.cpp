@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -33,7 +34,7 @@ TEST(Pipeline, CrossingCarOverDdsWritesEveryOutputAndMatchesInProcess) {
   const fs::path dir = rdogm::test::makeTempDir("rdogm_pipeline");
   const std::string bin = RDOGM_BIN_DIR;
   const fs::path ds = dir / "ds", out = dir / "out", eval_out = dir / "eval";
-  ASSERT_EQ(std::system((bin + "/dogm_sim --scenario crossing_vehicle --sensors paper --duration 8 "
+  ASSERT_EQ(std::system((bin + "/dogm_sim --scenario crossing_vehicle --sensors paper "
                                 "--out " + ds.string() + " 2>/dev/null").c_str()),
             0);
   // Already inside the test's loopback-only namespace (scripts/test.sh): no second one.
@@ -87,6 +88,10 @@ TEST(Pipeline, CrossingCarOverDdsWritesEveryOutputAndMatchesInProcess) {
             0);
   const nlohmann::json e = readJson(eval_out / "metrics.json");
   const double recall = m["table1"]["recall"].get<double>();
+  std::printf("[ metrics  ] over DDS: recall %.3f precision %.3f; in-process: recall %.3f "
+              "precision %.3f\n",
+              recall, m["table1"]["precision"].get<double>(), e["table1"]["recall"].get<double>(),
+              e["table1"]["precision"].get<double>());
   EXPECT_NEAR(recall, e["table1"]["recall"].get<double>(), 0.05);
   EXPECT_NEAR(m["table1"]["precision"].get<double>(), e["table1"]["precision"].get<double>(), 0.05);
   EXPECT_GE(recall, 0.8) << "recall of the crossing car over DDS";

@@ -56,12 +56,12 @@ void toMsg(const RadarScanData& scan, rdogm_msgs::msg::RadarScan& msg) {
   msg.mount_x(scan.sensor.x_m);
   msg.mount_y(scan.sensor.y_m);
   msg.mount_yaw(scan.sensor.yaw_rad);
-  msg.fov_half_angle(static_cast<float>(scan.sensor.fov_half_rad));
-  msg.min_range(static_cast<float>(scan.sensor.min_range_m));
-  msg.max_range(static_cast<float>(scan.sensor.max_range_m));
-  msg.azimuth_std(static_cast<float>(scan.sensor.azimuth_std_rad));
-  msg.range_std(static_cast<float>(scan.sensor.range_std_m));
-  msg.range_rate_std(static_cast<float>(scan.sensor.range_rate_std_mps));
+  msg.fov_half_angle(scan.sensor.fov_half_rad);
+  msg.min_range(scan.sensor.min_range_m);
+  msg.max_range(scan.sensor.max_range_m);
+  msg.azimuth_std(scan.sensor.azimuth_std_rad);
+  msg.range_std(scan.sensor.range_std_m);
+  msg.range_rate_std(scan.sensor.range_rate_std_mps);
   msg.ego_x(scan.ego.x_m);
   msg.ego_y(scan.ego.y_m);
   msg.ego_yaw(scan.ego.yaw_rad);

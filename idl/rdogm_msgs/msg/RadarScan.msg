@@ -4,12 +4,12 @@ uint32 sensor_id
 float64 mount_x                 # m, vehicle frame
 float64 mount_y                 # m
 float64 mount_yaw               # rad
-float32 fov_half_angle          # rad
-float32 min_range               # m
-float32 max_range               # m
-float32 azimuth_std             # rad
-float32 range_std               # m
-float32 range_rate_std          # m/s
+float64 fov_half_angle          # rad
+float64 min_range               # m
+float64 max_range               # m
+float64 azimuth_std             # rad
+float64 range_std               # m
+float64 range_rate_std          # m/s
 float64 ego_x                   # m, world frame
 float64 ego_y                   # m
 float64 ego_yaw                 # rad
