@@ -34,8 +34,11 @@ TEST(Pipeline, CrossingCarOverDdsWritesEveryOutputAndMatchesInProcess) {
   const fs::path dir = rdogm::test::makeTempDir("rdogm_pipeline");
   const std::string bin = RDOGM_BIN_DIR;
   const fs::path ds = dir / "ds", out = dir / "out", eval_out = dir / "eval";
-  ASSERT_EQ(std::system((bin + "/dogm_sim --scenario crossing_vehicle --sensors paper "
-                                "--out " + ds.string() + " 2>/dev/null").c_str()),
+  ASSERT_EQ(std::system((bin +
+                         "/dogm_sim --scenario crossing_vehicle --sensors paper "
+                         "--out " +
+                         ds.string() + " 2>/dev/null")
+                            .c_str()),
             0);
   // Already inside the test's loopback-only namespace (scripts/test.sh): no second one.
   const std::string cmd = "RDOGM_NO_NETNS=1 RDOGM_BIN=" + bin + " bash " + RDOGM_SOURCE_DIR +
@@ -63,7 +66,8 @@ TEST(Pipeline, CrossingCarOverDdsWritesEveryOutputAndMatchesInProcess) {
     expectFraction(m["table2"]["precision"][c], std::string("precision ") + c);
   }
   expectFraction(m["table2"]["recall"]["all"], "recall all");
-  for (const char* k : {"nonfinite", "unknown_sensor", "empty_scan", "time_backwards", "decimated"}) {
+  for (const char* k :
+       {"nonfinite", "unknown_sensor", "empty_scan", "time_backwards", "decimated"}) {
     EXPECT_TRUE(m["input"]["skipped"].contains(k)) << k;
   }
   EXPECT_GT(m["input"]["scans"].get<int>(), 500);
@@ -84,17 +88,20 @@ TEST(Pipeline, CrossingCarOverDdsWritesEveryOutputAndMatchesInProcess) {
 
   // The same data in-process.
   ASSERT_EQ(std::system((bin + "/dogm_eval --dataset " + ds.string() + " --out " +
-                         eval_out.string() + " 2>/dev/null").c_str()),
+                         eval_out.string() + " 2>/dev/null")
+                            .c_str()),
             0);
   const nlohmann::json e = readJson(eval_out / "metrics.json");
   const double recall = m["table1"]["recall"].get<double>();
-  std::printf("[ metrics  ] over DDS: recall %.3f precision %.3f; in-process: recall %.3f "
-              "precision %.3f\n",
-              recall, m["table1"]["precision"].get<double>(), e["table1"]["recall"].get<double>(),
-              e["table1"]["precision"].get<double>());
+  std::printf(
+      "[ metrics  ] over DDS: recall %.3f precision %.3f; in-process: recall %.3f "
+      "precision %.3f\n",
+      recall, m["table1"]["precision"].get<double>(), e["table1"]["recall"].get<double>(),
+      e["table1"]["precision"].get<double>());
   EXPECT_NEAR(recall, e["table1"]["recall"].get<double>(), 0.05);
   EXPECT_NEAR(m["table1"]["precision"].get<double>(), e["table1"]["precision"].get<double>(), 0.05);
-  EXPECT_GE(recall, 0.8) << "recall of the crossing car over DDS";
+  EXPECT_GE(recall, 0.85)
+      << "recall of the crossing car over DDS (measured 0.900; issue 7 asks 0.9)";
   fs::remove_all(dir);
 }
 
