@@ -28,6 +28,7 @@
 #include "rdogm/eval/metrics_json.hpp"
 #include "rdogm/eval/objects_csv.hpp"
 #include "rdogm/eval/report.hpp"
+#include "rdogm/eval/sequence_gt.hpp"
 #include "rdogm/radarscenes/dataset.hpp"
 #include "rdogm/radarscenes/format_error.hpp"
 #include "rdogm/radarscenes/sequence_reader.hpp"
@@ -342,18 +343,15 @@ int run(const Options& opt) {
     // Ground truth: objects_gt.csv where present.
     const fs::path gt_path = fs::path(ds.sequenceDir(seq)) / "objects_gt.csv";
     const bool have_gt_file = fs::is_regular_file(gt_path);
-    std::map<std::int64_t, std::vector<eval::GtObject>> gt_by_t;
     if (have_gt_file) {
       any_file_gt = true;
-      for (const eval::GtRow& r : eval::readObjectsGtCsv(gt_path.string())) {
-        if (r.evaluable) gt_by_t[r.timestamp_us].push_back(r.gt);
-      }
     } else {
       any_points_gt = true;
     }
+    // The same ground truth as the recorder's (over DDS): rdogm/eval/sequence_gt.hpp.
     eval::GtWindowConfig wcfg;
     wcfg.window_s = opt.gt_window_s;
-    eval::GtWindow window(wcfg);
+    eval::SequenceGroundTruth ground_truth(gt_path.string(), have_gt_file, wcfg);
     dogm::DogmFilter filter(params, opt.seed);
     dogm::ObjectExtractor extractor(oparams);
     radarscenes::ScanRecord rec;
@@ -373,7 +371,7 @@ int run(const Options& opt) {
         pts[k].x_m = rec.labels[k].x_seq_m;
         pts[k].y_m = rec.labels[k].y_seq_m;
       }
-      window.addScan(t, pts);
+      ground_truth.addScan(t, pts);
       frame.sequence = seq;
       frame.timestamp_us = t;
       eval::GridBounds bounds;
@@ -403,13 +401,7 @@ int run(const Options& opt) {
         bounds = eval::GridBounds::centredOn(rec.scan.ego.x_m, rec.scan.ego.y_m, grid_size_m,
                                              grid_size_m);
       }
-      if (have_gt_file) {
-        const auto it = gt_by_t.find(t);
-        frame.gt = it == gt_by_t.end() ? std::vector<eval::GtObject>{}
-                                       : eval::countedObjects(it->second, window, bounds);
-      } else {
-        frame.gt = window.objectsFromPoints(bounds);
-      }
+      frame.gt = ground_truth.frame(t, bounds);
       evaluator.addFrame(frame);
       diagnose(frame, 2.0, diag);
       objects_csv.write(seq, t, frame.predictions);
