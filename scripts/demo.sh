@@ -26,7 +26,8 @@ rm -rf "$out/dataset"
 build/bin/dogm_sim --scenario crossing_vehicle --sensors paper --seed 1 --out "$out/dataset"
 
 stage "4/5 pipeline over Fast DDS (bridge -> dogm_node -> recorder, static map exporter)"
-rm -rf "$out/frames" "$out/logs" "$out/static_map.bt" "$out/metrics.json" "$out/report.md" "$out/objects.csv"
+rm -rf "$out/frames" "$out/logs" "$out/static_map.bt" "$out/metrics.json" "$out/report.md" \
+  "$out/objects.csv" "$out/overview.gif"
 bash scripts/pipeline.sh --dataset "$out/dataset" --sequence sequence_1 --out "$out" \
   --domain "${ROS_DOMAIN_ID:-0}"
 
@@ -45,4 +46,4 @@ print("Table II (AP %): " + ", ".join(f"{c} {100*t2['ap'][c]:.1f}" for c in clas
 PY
 echo
 echo "demo: done in $((SECONDS - t0)) s. Outputs in $out:"
-echo "  metrics.json report.md objects.csv static_map.bt frames/ ($(ls "$out/frames" | wc -l) PNG) logs/"
+echo "  metrics.json report.md objects.csv static_map.bt overview.gif frames/ ($(ls "$out/frames" | wc -l) PNG) logs/"

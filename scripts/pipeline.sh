@@ -2,7 +2,7 @@
 # The pipeline as separate processes over loopback Fast DDS on one sequence of a RadarScenes-layout
 # dataset: static_map_exporter, dogm_node and dogm_recorder start, dogm_bridge replays the
 # sequence; when it is done the rest are stopped with SIGTERM and every exit code is checked.
-# Writes OUT_DIR/{metrics.json,report.md,objects.csv,static_map.bt,frames/,logs/}.
+# Writes OUT_DIR/{metrics.json,report.md,objects.csv,static_map.bt,frames/,overview.gif,logs/}.
 #
 # Usage: scripts/pipeline.sh --dataset DIR --sequence NAME --out OUT_DIR
 #                            [--mode radar_centric|hsbof_rs] [--domain N] [--rate X] [--no-render]
@@ -127,4 +127,17 @@ stop dogm_node 120          # processes what it already received, then exits
 stop dogm_recorder 300      # writes objects.csv, metrics.json, report.md, frames
 stop static_map_exporter 60 # final save of static_map.bt
 trap - EXIT
+
+# One animated overview of the rendered frames (ffmpeg from Debian, installed by bootstrap).
+if [ "$render" = 1 ] && compgen -G "$out/frames/*.png" >/dev/null; then
+  if command -v ffmpeg >/dev/null; then
+    ffmpeg -loglevel error -y -framerate 8 -pattern_type glob -i "$out/frames/*.png" \
+      -vf "scale=500:-2:flags=lanczos,split[s0][s1];[s0]palettegen=max_colors=64[p];[s1][p]paletteuse" \
+      "$out/overview.gif.tmp.gif" >"$logs/ffmpeg.log" 2>&1 \
+      && mv "$out/overview.gif.tmp.gif" "$out/overview.gif" \
+      || { echo "pipeline: ffmpeg failed; last lines of $logs/ffmpeg.log:" >&2; tail -n 5 "$logs/ffmpeg.log" >&2; exit 1; }
+  else
+    echo "pipeline: ffmpeg not installed (scripts/bootstrap.sh installs it): no overview.gif" >&2
+  fi
+fi
 echo "pipeline: outputs in $out"

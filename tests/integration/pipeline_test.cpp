@@ -82,6 +82,17 @@ TEST(Pipeline, CrossingCarOverDdsWritesEveryOutputAndMatchesInProcess) {
   }
   EXPECT_GE(pngs, 10u);
 
+  // The animated overview: a GIF with one image per PNG frame.
+  const std::string gif = rdogm::test::readFile(out / "overview.gif");
+  ASSERT_GT(gif.size(), 10000u);
+  EXPECT_EQ(gif.substr(0, 6), "GIF89a");
+  const std::string probe = "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+                            "stream=nb_read_frames -of csv=p=0 " +
+                            (out / "overview.gif").string() + " > " +
+                            (dir / "probe.txt").string() + " 2>&1";
+  ASSERT_EQ(std::system(probe.c_str()), 0) << rdogm::test::readFile(dir / "probe.txt");
+  EXPECT_EQ(std::stoul(rdogm::test::readFile(dir / "probe.txt")), pngs);
+
   octomap::OcTree tree(0.1);
   ASSERT_TRUE(tree.readBinary((out / "static_map.bt").string()));
   EXPECT_GT(tree.size(), 100u) << "the static walls and parked cars should be in the map";
