@@ -86,10 +86,10 @@ TEST(Pipeline, CrossingCarOverDdsWritesEveryOutputAndMatchesInProcess) {
   const std::string gif = rdogm::test::readFile(out / "overview.gif");
   ASSERT_GT(gif.size(), 10000u);
   EXPECT_EQ(gif.substr(0, 6), "GIF89a");
-  const std::string probe = "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-                            "stream=nb_read_frames -of csv=p=0 " +
-                            (out / "overview.gif").string() + " > " +
-                            (dir / "probe.txt").string() + " 2>&1";
+  const std::string probe =
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+      "stream=nb_read_frames -of csv=p=0 " +
+      (out / "overview.gif").string() + " > " + (dir / "probe.txt").string() + " 2>&1";
   ASSERT_EQ(std::system(probe.c_str()), 0) << rdogm::test::readFile(dir / "probe.txt");
   EXPECT_EQ(std::stoul(rdogm::test::readFile(dir / "probe.txt")), pngs);
 
@@ -111,8 +111,7 @@ TEST(Pipeline, CrossingCarOverDdsWritesEveryOutputAndMatchesInProcess) {
       e["table1"]["precision"].get<double>());
   EXPECT_NEAR(recall, e["table1"]["recall"].get<double>(), 0.05);
   EXPECT_NEAR(m["table1"]["precision"].get<double>(), e["table1"]["precision"].get<double>(), 0.05);
-  EXPECT_GE(recall, 0.85)
-      << "recall of the crossing car over DDS (measured 0.900; issue 7 asks 0.9)";
+  EXPECT_GE(recall, 0.9) << "recall of the crossing car over DDS (issue 7; measured 0.9001)";
   fs::remove_all(dir);
 }
 

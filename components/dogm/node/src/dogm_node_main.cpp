@@ -176,7 +176,8 @@ int main(int argc, char** argv) {
       // A bounded KEEP_ALL writer blocks while a lossless reader is behind: wait for it.
       while (!grid_writer.write(grid_msg) && grid_writer.matchedReaders() > 0) {
       }
-      // Objects after the grid of the same time, so a consumer holding the grid can pair them.
+      // The objects of the same time; consumers pair them with the grid by timestamp (the two
+      // topics may arrive in either order).
       rdogm::convert::toMsg(objects, scan.timestamp_us, objects_msg);
       while (!objects_writer.write(objects_msg) && objects_writer.matchedReaders() > 0) {
       }
