@@ -157,8 +157,7 @@ TEST_F(DogmNode, SimulatedCrossingCarGivesOneValidGridPerScanWithTheCarDynamic) 
   EXPECT_TRUE(monotonic);
   ASSERT_GT(car_frames, 50u);
   // The node's wiring is under test here; the filter's detection quality is measured by dogm_eval
-  // (docs/evaluation.md). Measured when this test was written: 184 of 254 frames (72 %) with the
-  // first version of the filter parameters.
+  // (docs/evaluation.md); this bound only guards against the node losing the car altogether.
   EXPECT_GE(static_cast<double>(car_dynamic) / static_cast<double>(car_frames), 0.6)
       << car_dynamic << " of " << car_frames << " frames show the car dynamic";
   EXPECT_NE(log.find("scans/s, cycle median"), std::string::npos) << log;
