@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace rdogm::convert {
 
@@ -9,9 +10,18 @@ namespace {
 
 bool finite(double v) { return std::isfinite(v); }
 
+/// std::lround(x) for a float 0 <= x <= 255 without the libm call (the grid conversions round a
+/// million values per grid): x + 0.5 is exact in double, so truncation is floor(x + 0.5). The same
+/// results as before for every float input of quantise and occupancyValue (all 2^32 bit patterns
+/// checked); vectorisable.
+inline int roundNonNegative(float x) { return static_cast<int>(static_cast<double>(x) + 0.5); }
+
+/// round(255 · p) of p clamped to [0, 1]; NaN and ±inf give 0. Written as selects so that the
+/// per-cell loop vectorises (with -fno-trapping-math, see CMakeLists.txt).
 std::uint8_t quantise(float p) {
-  const float c = std::clamp(std::isfinite(p) ? p : 0.0f, 0.0f, 1.0f);
-  return static_cast<std::uint8_t>(std::lround(c * 255.0f));
+  const bool is_finite = std::fabs(p) <= std::numeric_limits<float>::max();  // false: NaN, inf
+  const float c = std::min(std::max(p, 0.0f), 1.0f);
+  return static_cast<std::uint8_t>(roundNonNegative(is_finite ? c * 255.0f : 0.0f));
 }
 
 void setYaw(geometry_msgs::msg::Quaternion& q, double yaw) {
@@ -147,7 +157,9 @@ void toMsg(const GridSnapshot& grid, rdogm_msgs::msg::DynamicGrid& msg) {
   msg.ego_twist().angular().z(grid.ego.yaw_rate_rps);
   auto pack = [](const std::vector<float>& in, std::vector<std::uint8_t>& out) {
     out.resize(in.size());
-    std::transform(in.begin(), in.end(), out.begin(), quantise);
+    const float* __restrict src = in.data();
+    std::uint8_t* __restrict dst = out.data();
+    for (std::size_t i = 0, n = in.size(); i < n; ++i) dst[i] = quantise(src[i]);
   };
   pack(grid.p_unknown, msg.p_unknown());
   pack(grid.p_free, msg.p_free());
@@ -222,7 +234,7 @@ std::int8_t occupancyValue(float p_unknown, float p_free, float p_static, float 
     return -1;
   }
   const float occ = std::clamp(p_static + p_dynamic, 0.0f, 1.0f);
-  return static_cast<std::int8_t>(std::lround(100.0f * occ));
+  return static_cast<std::int8_t>(roundNonNegative(100.0f * occ));
 }
 
 void toOccupancyGrid(const GridSnapshot& grid, nav_msgs::msg::OccupancyGrid& msg) {
