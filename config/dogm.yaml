@@ -22,11 +22,13 @@ ism:
   range_sigma_factor: 2.0          # occupied footprint: +-2 sigma of the range uncertainty
   implicit_free_max_range_m: 30.0  # implicit free space (Prophet [22]) in sectors without detection, capped here
   distance_gate_m: 3.0             # f_d(d) treated as 0 beyond this (f_d(3 m) = 0.0044)
+  implicit_free_weight: 1.0        # evidence weight of implicit free space (sector without a return); 1 = as eq. 7
 
 state:
   sigma_d_m: 1.0              # eq. 6, paper value
   vr_threshold_mps: 0.5       # |v_r| above it counts as moving (paper Fig. 4)
   vr_noise_floor_mps: 0.1     # lower bound of the range-rate noise in P(v_r != 0) = Phi((|v_r| - thr) / sigma)
+  free_mass_max: 1.0          # free evidence of one scan is at most this (a radar misses targets); 1 = eq. 7 as is
 
 correction:
   s_l: 0.5                      # eq. 14, paper value
@@ -36,8 +38,8 @@ correction:
 
 dynablox:
   t_static_cycles: 4      # T_static, paper value ("e.g., 4 cycles")
-  t_free_cycles: 4        # T_free: required earlier high-confidence free cycles
-  free_confidence: 0.8    # P(free) that counts as high-confidence free space
+  t_free_cycles: 12       # T_free: required earlier high-confidence free cycles (observations; 4 converted flickering wall edges)
+  free_confidence: 0.95   # P(free) that counts as high-confidence free space (0.8 is reached right in front of walls)
   birth_max_speed_mps: 2.0  # speed bound of particles born in converted cells (slow objects: pedestrians)
 
 particles:

@@ -294,21 +294,21 @@ TEST(DogmFilter, CrossingTargetStaysDynamicThroughZeroRangeRateInRadarCentric) {
 
 TEST(DogmFilter, SlowObjectInLongFreeSpaceTurnsDynamicByDynabloxAfterTStaticCycles) {
   for (const bool dynablox : {true, false}) {
-    DogmParams p = DogmParams::defaults();  // T_static = 4, T_free = 4
+    DogmParams p = DogmParams::defaults();  // T_static = 4, T_free = 12
     p.dynablox.enabled = dynablox;
     DogmFilter f(p, 3);
     const SensorMount m = frontRadar();
     const EgoState e = ego(0, 0, 0);
     const auto wall = segment(e, m, 25.0, -8.0, 25.0, 8.0, 0.25);
     const double xo = 12.05, yo = 0.05;
-    for (int k = 0; k < 10; ++k) f.update(scan(k * kStepUs, m, e, wall));
+    for (int k = 0; k < 20; ++k) f.update(scan(k * kStepUs, m, e, wall));
     const int c = f.geometry().cellIndex(xo, yo);
     ASSERT_EQ(f.cells().argmax(c), kF);
     ASSERT_GE(f.cells().p_free[c], p.dynablox.free_confidence);
     // A pedestrian-sized object appears, moving so slowly that its range rate is ~0.
     int first_static = -1, first_dynamic = -1;
     std::vector<int> states;
-    for (int k = 10; k < 30; ++k) {
+    for (int k = 20; k < 40; ++k) {
       auto d = wall;
       append(d, segment(e, m, xo, yo - 0.3, xo, yo + 0.3, 0.1, 0.0, 0.1));
       const UpdateResult r = f.update(scan(k * kStepUs, m, e, d));
@@ -332,11 +332,11 @@ TEST(DogmFilter, SlowObjectInLongFreeSpaceTurnsDynamicByDynabloxAfterTStaticCycl
       // static in cycles first_static .. first_static + 3 (4 = T_static cycles), dynamic in the 5th
       ASSERT_EQ(first_dynamic, first_static + p.dynablox.t_static_cycles)
           << "first static " << first_static;
-      for (int k = first_static; k < first_dynamic; ++k) EXPECT_EQ(states[k - 10], kS) << k;
+      for (int k = first_static; k < first_dynamic; ++k) EXPECT_EQ(states[k - 20], kS) << k;
       // and it stays (mostly) dynamic while the object is there
       int dyn_after = 0;
-      for (std::size_t k = first_dynamic - 10; k < states.size(); ++k) dyn_after += states[k] == kD;
-      EXPECT_GE(dyn_after, 0.7 * (states.size() - (first_dynamic - 10)));
+      for (std::size_t k = first_dynamic - 20; k < states.size(); ++k) dyn_after += states[k] == kD;
+      EXPECT_GE(dyn_after, 0.7 * (states.size() - (first_dynamic - 20)));
       EXPECT_GT(f.particles().cellCount(c), 0u);
     } else {
       EXPECT_EQ(first_dynamic, -1);

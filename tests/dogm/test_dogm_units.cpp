@@ -184,7 +184,10 @@ TEST(StateCorrection, CellWithoutParticlesIsLeftUnchanged) {
 }
 
 TEST(FalseStaticDetector, ConvertsAfterMoreThanTStaticCyclesOnlyAfterLongFree) {
-  DynabloxParams p = DogmParams::defaults().dynablox;  // T_static = 4, T_free = 4
+  DynabloxParams p = DogmParams::defaults().dynablox;
+  p.t_static_cycles = 4;
+  p.t_free_cycles = 4;  // the mechanism with short runs; the repository values are tested below
+  p.free_confidence = 0.8;
   FalseStaticDetector fsd(p);
   CellGrid g;
   g.resize(2, 1);
@@ -457,6 +460,98 @@ TEST_F(IsmFixture, RayCastIsmMarksOnlyTheRay) {
 
 // ---------------------------------------------------------------- config
 
+TEST(FalseStaticDetector, RepositoryValuesIgnoreWallEdgeFlickerAndConvertAPedestrianOnTheRoad) {
+  // Seen in the simulated crossing scenes (tools of docs/evaluation.md): a cell at the near edge of
+  // a wall's range footprint alternates ~5 observations of free (P_free 0.8-0.93) with ~5 of
+  // static, because the footprint's near edge moves with the range noise. With T_free = 4 and
+  // 0.8 confidence that pattern was converted (243 false dynamic cells per frame in the standing
+  // pedestrian scene); with the repository's T_free = 12 and 0.95 it is not. A cell of the road
+  // free for 30 observations that then turns static (an object arrived) still is.
+  const DynabloxParams p = DogmParams::fromYamlFile(RDOGM_CONFIG_DIR "/dogm.yaml").dynablox;
+  ASSERT_EQ(p.t_free_cycles, 12);
+  ASSERT_DOUBLE_EQ(p.free_confidence, 0.95);
+  FalseStaticDetector fsd(p);
+  CellGrid g;
+  g.resize(2, 1);
+  auto set = [&](int c, float u, float f, float s, float d) {
+    g.p_unknown[c] = u;
+    g.p_free[c] = f;
+    g.p_static[c] = s;
+    g.p_dynamic[c] = d;
+  };
+  int wall_conversions = 0;
+  for (int period = 0; period < 20; ++period) {
+    for (int i = 0; i < 6; ++i) {  // free, building up to 0.93
+      const float f = 0.80f + 0.025f * static_cast<float>(i);
+      set(0, 1.0f - f, f, 0.0f, 0.0f);
+      wall_conversions += fsd.observe(g, 0);
+    }
+    for (int i = 0; i < 6; ++i) {
+      set(0, 0.2f, 0.1f, 0.7f, 0.0f);
+      wall_conversions += fsd.observe(g, 0);
+    }
+  }
+  EXPECT_EQ(wall_conversions, 0);
+  for (int i = 0; i < 30; ++i) {
+    set(1, 0.02f, 0.98f, 0.0f, 0.0f);
+    EXPECT_FALSE(fsd.observe(g, 1));
+  }
+  int ped_conversions = 0;
+  for (int i = 0; i < 6; ++i) {
+    set(1, 0.2f, 0.1f, 0.7f, 0.0f);
+    ped_conversions += fsd.observe(g, 1);
+  }
+  EXPECT_EQ(ped_conversions, 2);  // 5th and 6th static observation (> T_static = 4)
+  EXPECT_EQ(g.argmax(1), kD);
+}
+
+TEST(CellStateModel, FreeEvidenceIsBoundedByFreeMassMaxAndTheIsmWeight) {
+  StateParams sp = DogmParams::defaults().state;
+  ASSERT_DOUBLE_EQ(sp.free_mass_max, 1.0);  // default: eq. 7 as printed
+  sp.free_mass_max = 0.6;
+  CellStateModel m(sp);
+  CellGrid g;
+  g.resize(3, 1);
+  g.fillUnknown();
+  DetectionSet dets;
+  dets.push(0.0, 0.0, 10.0f, 0.0f, 5.0f, 10.0f);
+  dets.rcs_norm[0] = 1.0f;
+  MeasurementGrid meas;
+  meas.reserve(8);
+  const float inf = std::numeric_limits<float>::infinity();
+  meas.push(0, MeasClass::kFree, -1, inf);        // explicit free, far from detections
+  meas.push(1, MeasClass::kFree, -1, inf, 0.5f);  // implicit free space, ISM weight 0.5
+  meas.push(2, MeasClass::kOccupied, 0, 0.0f);    // occupied: not affected
+  m.compute(meas, dets, g, 0.1);
+  EXPECT_NEAR(meas.m_f[0], 0.6, 1e-6);
+  EXPECT_NEAR(meas.m_u[0], 0.4, 1e-6);
+  EXPECT_NEAR(meas.m_f[1], 0.3, 1e-6);
+  EXPECT_NEAR(meas.m_u[1], 0.7, 1e-6);
+  EXPECT_NEAR(meas.m_d[2], 0.398942, 1e-5);  // f_d(0) * P(v_r != 0) = 1, eq. 8 with prior 0
+  EXPECT_EQ(meas.m_f[2], 0.0f);
+}
+
+TEST_F(IsmFixture, RadarFovIsmGivesImplicitFreeSpaceItsWeightAndExplicitFreeSpaceOne) {
+  add(20.1, 0.1);
+  build();
+  IsmParams ip = DogmParams::defaults().ism;
+  ip.implicit_free_weight = 0.25;
+  RadarFovIsm ism(ip);
+  ism.compute(geom, {0, 0, 0}, mount, dets, index, meas);
+  auto weightAt = [&](double x, double y) {
+    const int c = geom.cellIndex(x, y);
+    for (std::size_t k = 0; k < meas.size(); ++k) {
+      if (meas.cell[k] == c) return meas.weight[k];
+    }
+    return -1.0f;
+  };
+  EXPECT_EQ(classAt(10.1, 0.1), static_cast<int>(MeasClass::kFree));
+  EXPECT_FLOAT_EQ(weightAt(10.1, 0.1), 1.0f);  // the sector of the detection
+  EXPECT_EQ(classAt(10.1, 10.1), static_cast<int>(MeasClass::kFree));
+  EXPECT_FLOAT_EQ(weightAt(10.1, 10.1), 0.25f);  // 45 deg off: no return in that sector
+  EXPECT_FLOAT_EQ(weightAt(20.1, 0.1), 1.0f);    // occupied footprint
+}
+
 TEST(Config, DefaultsAreThePaperValues) {
   const DogmParams p = DogmParams::defaults();
   EXPECT_NO_THROW(p.validate());
@@ -498,6 +593,9 @@ TEST(Config, BadValuesAreRefusedNamingTheKey) {
   EXPECT_NE(errorOf("grid: {size_m: 100.1}").find("grid.size_m"), std::string::npos);
   EXPECT_NE(errorOf("correction: {s_l: 1.5}").find("correction.s_l"), std::string::npos);
   EXPECT_NE(errorOf("state: {sigma_d_m: abc}").find("state.sigma_d_m"), std::string::npos);
+  EXPECT_NE(errorOf("state: {free_mass_max: 1.5}").find("state.free_mass_max"), std::string::npos);
+  EXPECT_NE(errorOf("ism: {implicit_free_weight: -0.1}").find("ism.implicit_free_weight"),
+            std::string::npos);
   EXPECT_NE(errorOf("dynablox: {t_static_cycles: 0}").find("dynablox.t_static_cycles"),
             std::string::npos);
   EXPECT_NE(errorOf("particles: {max_particles: -5}").find("particles.max_particles"),

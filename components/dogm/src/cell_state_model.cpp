@@ -95,7 +95,14 @@ State4 CellStateModel::cellVector(MeasClass cls, double d_m, double p_moving,
     }
     const State4 prior = {grid.p_unknown[c], grid.p_free[c], grid.p_static[c], grid.p_dynamic[c]};
     const State4 pv = cellVector(meas.cls[k], meas.dist_m[k], p_moving, prior);
-    const State4 m = toMass(blendRcs(pv, rcs_n));  // eq. 12
+    State4 m = toMass(blendRcs(pv, rcs_n));  // eq. 12
+    // A radar misses targets (p_detect < 1): free evidence of one scan is bounded, and implicit
+    // free space (a sector without any return) carries the ISM's weight for it.
+    if (m[kF] > 0.0) {
+      const double f = m[kF] * p_.free_mass_max * meas.weight[k];
+      m[kU] += m[kF] - f;
+      m[kF] = f;
+    }
     meas.m_u[k] = static_cast<float>(m[kU]);
     meas.m_f[k] = static_cast<float>(m[kF]);
     meas.m_s[k] = static_cast<float>(m[kS]);

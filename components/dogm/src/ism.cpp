@@ -10,9 +10,10 @@ namespace rdogm::dogm {
 
 namespace {
 double wrapPi(double a) {
-  while (a > kPi) a -= 2.0 * kPi;
-  while (a < -kPi) a += 2.0 * kPi;
-  return a;
+  // fmod, not a loop: a huge but finite yaw (3.7e228 rad, tests/fuzz) would never leave the loop
+  a = std::fmod(a + kPi, 2.0 * kPi);
+  if (a < 0) a += 2.0 * kPi;
+  return a - kPi;
 }
 
 // atan2 with a minimax polynomial, |error| < 1e-5 rad (far below the 0.5 deg sectors).
@@ -67,8 +68,12 @@ void RadarFovIsm::compute(const GridGeometry& geom, const SensorPose& pose,
     max_det_range_m = std::max(max_det_range_m, r);
     const double az = dets.azimuth_rad[i];
     if (az + ha < -fov || az - ha > fov) continue;
-    const int b0 = std::clamp(static_cast<int>(std::floor((az - ha + fov) / bin_w_)), 0, nb - 1);
-    const int b1 = std::clamp(static_cast<int>(std::floor((az + ha + fov) / bin_w_)), 0, nb - 1);
+    // clamped before the int conversion: a huge azimuth_std would overflow it (tests/fuzz)
+    const double last_bin = nb - 1;
+    const int b0 =
+        static_cast<int>(std::clamp(std::floor((az - ha + fov) / bin_w_), 0.0, last_bin));
+    const int b1 =
+        static_cast<int>(std::clamp(std::floor((az + ha + fov) / bin_w_), 0.0, last_bin));
     const float near_edge = static_cast<float>(std::max(0.0, r - hr));
     for (int b = b0; b <= b1; ++b) {
       covered_[b] = 1;
@@ -235,6 +240,7 @@ void RadarFovIsm::compute(const GridGeometry& geom, const SensorPose& pose,
   const double e1x = std::cos(pose.yaw_rad - fov), e1y = std::sin(pose.yaw_rad - fov);
   const double e2x = std::cos(pose.yaw_rad + fov), e2y = std::sin(pose.yaw_rad + fov);
   const double inv_bin = 1.0 / bin_w_;
+  const float implicit_w = static_cast<float>(p_.implicit_free_weight);
   for (int row = r0; row <= r1; ++row) {
     const double yc = geom.cellCenterY(row);
     const double dy = yc - pose.y_m;
@@ -274,10 +280,11 @@ void RadarFovIsm::compute(const GridGeometry& geom, const SensorPose& pose,
       const std::int32_t cell = row * geom.width + col;
       const bool stamped = stamp_[cell] == scan_id_;
       if (r < free_range_[b]) {
+        const float w = covered_[b] ? 1.0f : implicit_w;
         if (stamped && near_det_[cell] >= 0) {
-          out.push(cell, MeasClass::kFree, near_det_[cell], near_d_[cell]);
+          out.push(cell, MeasClass::kFree, near_det_[cell], near_d_[cell], w);
         } else {
-          out.push(cell, MeasClass::kFree, -1, inf);
+          out.push(cell, MeasClass::kFree, -1, inf, w);
         }
         continue;
       }
@@ -326,14 +333,21 @@ void RayCastIsm::compute(const GridGeometry& geom, const SensorPose& pose, const
     std::fill(stamp_.begin(), stamp_.end(), 0);
     scan_id_ = 1;
   }
+  // A sensor outside the grid casts no rays into it (tested in floating point: a far sensor
+  // would overflow the int cell index; tests/fuzz).
+  if (geom.cellIndex(pose.x_m, pose.y_m) < 0) return;
   const int sc = geom.colOf(pose.x_m);
   const int sr = geom.rowOf(pose.y_m);
-  if (!geom.inside(sc, sr)) return;  // a sensor outside the grid casts no rays into it
   // Rays are clipped to the grid: a longer one would only walk outside it.
   const double max_len_m = std::hypot(geom.width, geom.height) * geom.resolution_m;
   for (std::size_t i = 0; i < dets.size(); ++i) {
     if (dets.range_m[i] > mount.max_range_m) continue;
     if (!(dets.range_m[i] <= max_len_m)) continue;
+    // A position far from what its range says (inconsistent input) would overflow the cell index.
+    if (!(std::fabs(dets.x_m[i] - pose.x_m) <= 2.0 * max_len_m &&
+          std::fabs(dets.y_m[i] - pose.y_m) <= 2.0 * max_len_m)) {
+      continue;
+    }
     const int ec = geom.colOf(dets.x_m[i]);
     const int er = geom.rowOf(dets.y_m[i]);
     // Bresenham from the sensor cell to the detection cell [26].

@@ -132,6 +132,7 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root) {
     m.get("range_sigma_factor", p.ism.range_sigma_factor);
     m.get("implicit_free_max_range_m", p.ism.implicit_free_max_range_m);
     m.get("distance_gate_m", p.ism.distance_gate_m);
+    m.get("implicit_free_weight", p.ism.implicit_free_weight);
     m.finish();
   }
   {
@@ -139,6 +140,7 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root) {
     m.get("sigma_d_m", p.state.sigma_d_m);
     m.get("vr_threshold_mps", p.state.vr_threshold_mps);
     m.get("vr_noise_floor_mps", p.state.vr_noise_floor_mps);
+    m.get("free_mass_max", p.state.free_mass_max);
     m.finish();
   }
   {
@@ -214,8 +216,8 @@ DogmParams DogmParams::fromYamlFile(const std::string& path) {
   } catch (const ConfigError& e) {
     // Name the file too (issue 10: one line naming file and problem).
     const std::string m = e.what(), prefix = "dogm config: ";
-    throw ConfigError(prefix + "'" + path + "': " +
-                      (m.rfind(prefix, 0) == 0 ? m.substr(prefix.size()) : m));
+    throw ConfigError(prefix + "'" + path +
+                      "': " + (m.rfind(prefix, 0) == 0 ? m.substr(prefix.size()) : m));
   }
 }
 
@@ -248,9 +250,11 @@ void DogmParams::validate() const {
   requireRange("ism.range_sigma_factor", ism.range_sigma_factor, 0.0, 10.0);
   requireRange("ism.implicit_free_max_range_m", ism.implicit_free_max_range_m, 0.0, kBig);
   requireRange("ism.distance_gate_m", ism.distance_gate_m, 0.0, 1000.0);
+  requireRange("ism.implicit_free_weight", ism.implicit_free_weight, 0.0, 1.0);
   requireRange("state.sigma_d_m", state.sigma_d_m, 0.0, 100.0, true);
   requireRange("state.vr_threshold_mps", state.vr_threshold_mps, 0.0, 100.0);
   requireRange("state.vr_noise_floor_mps", state.vr_noise_floor_mps, 0.0, 100.0, true);
+  requireRange("state.free_mass_max", state.free_mass_max, 0.0, 1.0);
   requireRange("correction.s_l", correction.s_l, 0.0, 1.0);
   requireRange("correction.d_l", correction.d_l, 0.0, 1.0);
   requireRange("correction.velocity_threshold_mps", correction.velocity_threshold_mps, 0.0, 100.0);

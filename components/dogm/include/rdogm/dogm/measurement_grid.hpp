@@ -17,6 +17,9 @@ struct MeasurementGrid {
   std::vector<MeasClass> cls;      ///< C_unk / C_free / C_occ
   std::vector<std::int32_t> det;   ///< associated (nearest) detection, -1 if none
   std::vector<float> dist_m;       ///< eq. 5, distance from the cell centre to det (inf if none)
+  /// Strength of the ISM's evidence for this cell in [0, 1]: 1, or ism.implicit_free_weight for
+  /// implicit free space (a sector without any return).
+  std::vector<float> weight;
   // Measurement masses after eqs. 6-12 (and 14): [unknown, free, static, dynamic], sum 1.
   std::vector<float> m_u, m_f, m_s, m_d;
 
@@ -29,18 +32,20 @@ struct MeasurementGrid {
     cls.resize(n);
     det.resize(n);
     dist_m.resize(n);
+    weight.resize(n);
     m_u.resize(n);
     m_f.resize(n);
     m_s.resize(n);
     m_d.resize(n);
   }
-  void push(std::int32_t c, MeasClass k, std::int32_t d, float dist) {
+  void push(std::int32_t c, MeasClass k, std::int32_t d, float dist, float w = 1.0f) {
     if (size_ == cell.size()) reserve(size_ < 1024 ? 1024 : 2 * size_);
     const std::size_t i = size_++;
     cell[i] = c;
     cls[i] = k;
     det[i] = d;
     dist_m[i] = dist;
+    weight[i] = w;
     m_u[i] = 1.0f;
     m_f[i] = 0.0f;
     m_s[i] = 0.0f;

@@ -39,6 +39,8 @@ struct IsmParams {
   double range_sigma_factor = 2.0;         ///< occupied footprint: +- k * range_std
   double implicit_free_max_range_m = 30.0;  ///< cap for implicit free space without a detection
   double distance_gate_m = 3.0;             ///< f_d(d) taken as 0 beyond it (C_free, C_unk cells)
+  double implicit_free_weight =
+      1.0;  ///< evidence weight of implicit free space (no return in the sector)
 };
 
 struct StateParams {
@@ -46,6 +48,7 @@ struct StateParams {
   double vr_threshold_mps = 0.5;    ///< |v_r| above it means moving (Fig. 4)
   double vr_noise_floor_mps = 0.1;  ///< lower bound of the range-rate noise in P(v_r != 0)
   bool rcs_weighting = true;        ///< eqs. 10-12
+  double free_mass_max = 1.0;  ///< free evidence of one scan is at most this (radars miss targets)
 };
 
 struct CorrectionParams {
@@ -60,8 +63,8 @@ struct CorrectionParams {
 struct DynabloxParams {
   bool enabled = true;               ///< false static detection (Radar-Dynablox)
   int t_static_cycles = 4;           ///< T_static
-  int t_free_cycles = 4;             ///< T_free
-  double free_confidence = 0.8;      ///< P(free) that counts as high-confidence free space
+  int t_free_cycles = 12;            ///< T_free (observations of the cell)
+  double free_confidence = 0.95;     ///< P(free) that counts as high-confidence free space
   double birth_max_speed_mps = 2.0;  ///< speed bound of particles born in converted cells
 };
 
