@@ -1,6 +1,10 @@
 // dogm_node: the DOGM component. RadarScan in (rt/radar/scan); after every update the grid
 // (rt/dogm/grid), the objects (rt/dogm/objects) and their rviz2 markers (rt/dogm/markers), and at
 // a configurable rate the ROS 2 occupancy view (rt/dogm/occupancy).
+// --timing-csv FILE: one row per processed scan with the steady-clock (CLOCK_MONOTONIC, shared by
+// every process of the host) time of each stage, for dogm_wire_bench (docs/performance.md). Stage
+// order: taken, converted, updated, snapshot, grid_msg, grid_written, extracted, objects_written,
+// occupancy_written.
 // Thin node: it reads parameters, converts messages with rdogm_convert and calls the core.
 #include <CLI/CLI.hpp>
 
@@ -42,7 +46,63 @@ int fail(const std::string& message) {
 struct Stats {
   std::uint64_t scans = 0, grids = 0, objects = 0, invalid_msgs = 0, skipped_backwards = 0, resets = 0,
                 rejected_detections = 0, decimated_detections = 0;
-  std::vector<double> cycle_ms;
+  std::vector<double> cycle_ms;    ///< filter update + object extraction
+  std::vector<double> publish_ms;  ///< snapshot + grid conversion + grid/objects/markers writes
+};
+
+std::int64_t steadyNs(Clock::time_point t) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count();
+}
+
+/// Stage times of one processed scan (Clock, ns since its epoch); 0 where a stage did not run.
+struct ScanTiming {
+  std::int64_t stamp_us = 0;
+  std::int64_t taken = 0, converted = 0, updated = 0, extracted = 0, snapshot = 0, grid_msg = 0,
+               grid_written = 0, objects_written = 0, occupancy_written = 0;
+  std::size_t detections = 0, particles = 0;
+};
+
+/// Appends one CSV row per processed scan; the row of a scan is completed when its occupancy
+/// view was written (or the next scan arrives).
+class TimingLog {
+ public:
+  bool open(const std::string& path) {
+    file_ = std::fopen(path.c_str(), "w");
+    if (file_ == nullptr) return false;
+    std::fprintf(file_,
+                 "stamp_us,taken_ns,converted_ns,updated_ns,extracted_ns,snapshot_ns,grid_msg_ns,"
+                 "grid_written_ns,objects_written_ns,occupancy_written_ns,detections,particles\n");
+    return true;
+  }
+  ~TimingLog() {
+    flush();
+    if (file_ != nullptr) std::fclose(file_);
+  }
+  bool enabled() const { return file_ != nullptr; }
+  ScanTiming& current() { return row_; }
+  void begin(Clock::time_point taken) {
+    flush();
+    row_ = ScanTiming{};
+    row_.taken = steadyNs(taken);
+    pending_ = true;
+  }
+  void flush() {
+    if (file_ == nullptr || !pending_) return;
+    const ScanTiming& r = row_;
+    std::fprintf(file_, "%lld,%lld,%lld,%lld,%lld,%lld,%lld,%lld,%lld,%lld,%zu,%zu\n",
+                 static_cast<long long>(r.stamp_us), static_cast<long long>(r.taken),
+                 static_cast<long long>(r.converted), static_cast<long long>(r.updated),
+                 static_cast<long long>(r.extracted), static_cast<long long>(r.snapshot),
+                 static_cast<long long>(r.grid_msg), static_cast<long long>(r.grid_written),
+                 static_cast<long long>(r.objects_written),
+                 static_cast<long long>(r.occupancy_written), r.detections, r.particles);
+    pending_ = false;
+  }
+
+ private:
+  std::FILE* file_ = nullptr;
+  ScanTiming row_;
+  bool pending_ = false;
 };
 
 double median(std::vector<double> v) {
@@ -57,9 +117,10 @@ int main(int argc, char** argv) {
   CLI::App app{"dogm_node: radar-centric dynamic occupancy grid map over Fast DDS"};
   std::string config = std::string(RDOGM_CONFIG_DIR) + "/dogm.yaml";
   std::string objects_config = std::string(RDOGM_CONFIG_DIR) + "/objects.yaml";
-  std::string mode, profiles;
+  std::string mode, profiles, timing_csv;
   std::optional<int> domain;
   double occupancy_rate_hz = 2.0;
+  bool no_occupancy = false;
   double log_period_s = 1.0;
   std::uint64_t seed = 1;
   app.add_option("--config", config, "DOGM parameters (YAML)");
@@ -71,6 +132,10 @@ int main(int argc, char** argv) {
   app.add_option("--occupancy-rate", occupancy_rate_hz,
                  "rate of rt/dogm/occupancy in Hz (0: after every update)")
       ->check(CLI::Range(0.0, 1000.0));
+  app.add_flag("--no-occupancy", no_occupancy,
+               "do not compute or publish rt/dogm/occupancy (measuring the view's cost)");
+  app.add_option("--timing-csv", timing_csv,
+                 "write the stage times of every processed scan to this CSV file");
   app.add_option("--log-period", log_period_s, "seconds between status lines")
       ->check(CLI::Range(0.1, 3600.0));
   app.add_option("--seed", seed, "random seed of the particle filter");
@@ -96,6 +161,11 @@ int main(int argc, char** argv) {
     return fail(e.what());
   }
 
+  TimingLog timing;
+  if (!timing_csv.empty() && !timing.open(timing_csv)) {
+    return fail("--timing-csv: cannot write '" + timing_csv + "'");
+  }
+
   rdogm::dds::installShutdownHandlers();
   try {
     rdogm::dds::ParticipantOptions popts;
@@ -110,8 +180,10 @@ int main(int argc, char** argv) {
         participant, topics::kRadarScan, topics::radarScanLosslessQos());
     rdogm::dds::Writer<rdogm_msgs::msg::DynamicGridPubSubType> grid_writer(
         participant, topics::kGrid, topics::gridWriterQos());
-    rdogm::dds::Writer<nav_msgs::msg::OccupancyGridPubSubType> occupancy_writer(
-        participant, topics::kOccupancy, topics::occupancyQos());
+    std::optional<rdogm::dds::Writer<nav_msgs::msg::OccupancyGridPubSubType>> occupancy_writer;
+    if (!no_occupancy) {
+      occupancy_writer.emplace(participant, topics::kOccupancy, topics::occupancyQos());
+    }
     rdogm::dds::Writer<rdogm_msgs::msg::DynamicObjectArrayPubSubType> objects_writer(
         participant, topics::kObjects, topics::objectsLosslessQos());
     rdogm::dds::Writer<visualization_msgs::msg::MarkerArrayPubSubType> markers_writer(
@@ -139,7 +211,8 @@ int main(int argc, char** argv) {
     bool occupancy_pending = false;
 
     // One scan: convert, update, publish the grid (or count why it was not used).
-    auto processScan = [&]() {
+    auto processScan = [&](Clock::time_point taken) {
+      if (timing.enabled()) timing.begin(taken);
       const std::string problem = rdogm::convert::fromMsg(scan_msg, scan);
       if (!problem.empty()) {
         ++period.invalid_msgs;
@@ -151,7 +224,14 @@ int main(int argc, char** argv) {
         return;
       }
       const auto t0 = Clock::now();
+      ScanTiming& tm = timing.current();
+      tm.converted = steadyNs(t0);
       const rdogm::dogm::UpdateResult r = filter.update(scan);
+      if (timing.enabled()) {
+        tm.stamp_us = scan.timestamp_us;
+        tm.detections = scan.detections.size();
+        tm.updated = steadyNs(Clock::now());
+      }
       ++period.scans;
       period.rejected_detections += r.detections_rejected;
       period.decimated_detections += r.detections_decimated;
@@ -168,21 +248,39 @@ int main(int argc, char** argv) {
         extractor.reset();
         std::fprintf(stderr, "dogm_node: %s\n", r.message.c_str());
       }
-      const auto& objects = extractor.extract(filter, scan.timestamp_us);
-      period.cycle_ms.push_back(
-          std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+      const auto t_updated = Clock::now();
+      // The grid goes out first: its readers need nothing from the object extraction, which
+      // would otherwise add its time (HDBSCAN over the particles) to every grid's latency.
       filter.snapshot(snapshot);
+      if (timing.enabled()) {
+        tm.particles = filter.numParticles();
+        tm.snapshot = steadyNs(Clock::now());
+      }
       rdogm::convert::toMsg(snapshot, grid_msg);
+      if (timing.enabled()) tm.grid_msg = steadyNs(Clock::now());
       // A bounded KEEP_ALL writer blocks while a lossless reader is behind: wait for it.
       while (!grid_writer.write(grid_msg) && grid_writer.matchedReaders() > 0) {
       }
+      const auto t_grid_written = Clock::now();
+      if (timing.enabled()) tm.grid_written = steadyNs(t_grid_written);
       // The objects of the same time; consumers pair them with the grid by timestamp (the two
       // topics may arrive in either order).
+      const auto& objects = extractor.extract(filter, scan.timestamp_us);
+      const auto t_extracted = Clock::now();
+      if (timing.enabled()) tm.extracted = steadyNs(t_extracted);
+      period.cycle_ms.push_back(std::chrono::duration<double, std::milli>(
+                                    (t_updated - t0) + (t_extracted - t_grid_written))
+                                    .count());
       rdogm::convert::toMsg(objects, scan.timestamp_us, objects_msg);
       while (!objects_writer.write(objects_msg) && objects_writer.matchedReaders() > 0) {
       }
       rdogm::convert::toMarkers(objects, scan.timestamp_us, markers_msg);
       markers_writer.write(markers_msg);
+      const auto t_published = Clock::now();
+      if (timing.enabled()) tm.objects_written = steadyNs(t_published);
+      period.publish_ms.push_back(std::chrono::duration<double, std::milli>(
+                                      (t_grid_written - t_updated) + (t_published - t_extracted))
+                                      .count());
       ++period.grids;
       period.objects += objects.size();
       occupancy_pending = true;
@@ -190,23 +288,25 @@ int main(int argc, char** argv) {
 
     while (!rdogm::dds::shutdownRequested()) {
       if (scan_reader.takeWait(scan_msg, std::chrono::milliseconds(50))) {
-        processScan();
+        processScan(Clock::now());
       }
       const auto now = Clock::now();
-      if (occupancy_pending && now >= next_occupancy) {
+      if (occupancy_writer && occupancy_pending && now >= next_occupancy) {
         rdogm::convert::toOccupancyGrid(snapshot, occupancy_msg);
-        occupancy_writer.write(occupancy_msg);
+        occupancy_writer->write(occupancy_msg);
+        if (timing.enabled()) timing.current().occupancy_written = steadyNs(Clock::now());
         occupancy_pending = false;
         next_occupancy = now + occupancy_period;
       }
       if (now >= next_log) {
         std::fprintf(stderr,
-                     "dogm_node: %.1f scans/s, cycle median %.2f ms, particles %zu, objects %.1f, "
+                     "dogm_node: %.1f scans/s, cycle median %.2f ms, publish median %.2f ms, "
+                     "particles %zu, objects %.1f, "
                      "grids %llu, "
                      "skipped %llu, resets %llu, refused msgs %llu, non-finite detections %llu, "
                      "decimated %llu\n",
                      static_cast<double>(period.scans) / log_period_s, median(period.cycle_ms),
-                     filter.numParticles(),
+                     median(period.publish_ms), filter.numParticles(),
                      period.grids ? static_cast<double>(period.objects) / period.grids : 0.0,
                      static_cast<unsigned long long>(period.grids),
                      static_cast<unsigned long long>(period.skipped_backwards),
@@ -224,12 +324,13 @@ int main(int argc, char** argv) {
     // Stopping: the scans already received are still processed (the bridge counts them as
     // delivered), then the last occupancy view is published.
     while (scan_reader.take(scan_msg)) {
-      processScan();
+      processScan(Clock::now());
     }
-    if (occupancy_pending) {
+    if (occupancy_writer && occupancy_pending) {
       rdogm::convert::toOccupancyGrid(snapshot, occupancy_msg);
-      occupancy_writer.write(occupancy_msg);
+      occupancy_writer->write(occupancy_msg);
     }
+    timing.flush();
     grid_writer.waitForAcknowledgments(std::chrono::seconds(5));
     objects_writer.waitForAcknowledgments(std::chrono::seconds(5));
     total.scans += period.scans;
