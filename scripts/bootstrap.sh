@@ -15,6 +15,7 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   iproute2 util-linux procps
+  openssl
   ffmpeg
   python3
 )

@@ -6,16 +6,20 @@
 #
 # Usage: scripts/pipeline.sh --dataset DIR --sequence NAME --out OUT_DIR
 #                            [--mode radar_centric|hsbof_rs] [--domain N] [--rate X] [--no-render]
+#                            [--secure KEYSTORE]
+# --secure: DDS Security, each component with its identity folder KEYSTORE/<identity>
+# (config/security/make_test_pki.sh layout: bridge, dogm_node, recorder, static_map_exporter).
 # Binaries from build/bin of this repository (or $RDOGM_BIN). Domain from --domain, else
 # ROS_DOMAIN_ID, else 0. Runs in its own loopback-only network namespace unless RDOGM_NO_NETNS=1
 # (then the caller provides one).
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-usage() { sed -n '2,11p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2; }
+usage() { sed -n '2,14p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2; }
 die() { echo "pipeline: $*" >&2; exit 2; }
 
 dataset="" sequence="" out="" mode="radar_centric" domain="${ROS_DOMAIN_ID:-0}" rate="0" render=1
+secure=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --dataset) dataset="${2:-}"; shift 2 ;;
@@ -25,6 +29,7 @@ while [ $# -gt 0 ]; do
     --domain) domain="${2:-}"; shift 2 ;;
     --rate) rate="${2:-}"; shift 2 ;;
     --no-render) render=0; shift ;;
+    --secure) secure="${2:-}"; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) usage; die "unknown argument '$1'" ;;
   esac
@@ -35,12 +40,13 @@ done
 [ -d "$dataset" ] || die "dataset folder '$dataset' does not exist"
 case "$mode" in radar_centric|hsbof_rs) ;; *) die "--mode must be radar_centric or hsbof_rs" ;; esac
 [[ "$domain" =~ ^[0-9]+$ ]] && [ "$domain" -le 232 ] || die "domain id '$domain' is not in 0..232"
+[ -z "$secure" ] || [ -d "$secure" ] || die "--secure: keystore folder '$secure' does not exist"
 
 if [ "${RDOGM_NO_NETNS:-0}" != "1" ]; then
   export RDOGM_NO_NETNS=1
   exec bash "$root/scripts/netns.sh" bash "${BASH_SOURCE[0]}" --dataset "$dataset" \
     --sequence "$sequence" --out "$out" --mode "$mode" --domain "$domain" --rate "$rate" \
-    $([ "$render" = 1 ] || echo --no-render)
+    $([ "$render" = 1 ] || echo --no-render) ${secure:+--secure "$secure"}
 fi
 
 bin="${RDOGM_BIN:-$root/build/bin}"
@@ -108,15 +114,20 @@ stop() {  # name, timeout_s: SIGTERM, wait, check exit code 0
 echo "pipeline: $sequence of $dataset, mode $mode, domain $domain -> $out"
 render_flag=()
 [ "$render" = 1 ] && render_flag=(--render)
-start static_map_exporter --out "$out/static_map.bt" --domain "$domain"
-start dogm_node --mode "$mode" --domain "$domain"
+sec_exporter=() sec_node=() sec_recorder=() sec_bridge=()  # each component's identity folder
+if [ -n "$secure" ]; then
+  sec_exporter=(--secure "$secure/static_map_exporter") sec_node=(--secure "$secure/dogm_node")
+  sec_recorder=(--secure "$secure/recorder") sec_bridge=(--secure "$secure/bridge")
+fi
+start static_map_exporter --out "$out/static_map.bt" --domain "$domain" "${sec_exporter[@]}"
+start dogm_node --mode "$mode" --domain "$domain" "${sec_node[@]}"
 start dogm_recorder --dataset "$dataset" --sequence "$sequence" --out "$out" --mode "$mode" \
-  --domain "$domain" "${render_flag[@]}"
+  --domain "$domain" "${render_flag[@]}" "${sec_recorder[@]}"
 wait_for_line dogm_recorder "ready" 60
 
 # The bridge runs in the foreground; the others must stay alive meanwhile.
 "$bin/dogm_bridge" --dataset "$dataset" --sequence "$sequence" --rate "$rate" --domain "$domain" \
-  >"$logs/dogm_bridge.log" 2>&1 &
+  "${sec_bridge[@]}" >"$logs/dogm_bridge.log" 2>&1 &
 bridge=$!
 while kill -0 "$bridge" 2>/dev/null; do check_alive; sleep 0.2; done
 rc=0; wait "$bridge" || rc=$?

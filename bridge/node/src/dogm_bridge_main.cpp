@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
       "dogm_bridge: publishes rdogm_msgs/RadarScan on rt/radar/scan, from a "
       "RadarScenes-layout sequence (--dataset, --sequence) or from ROS 2 radar topics "
       "and odometry (--ros2-input, docs/ros2.md)"};
-  std::string dataset_dir, sequence, profiles;
+  std::string dataset_dir, sequence, profiles, secure_dir;
   std::string config = std::string(RDOGM_CONFIG_DIR) + "/sim/radarscenes_reader.yaml";
   double rate = 1.0;
   std::optional<int> domain;
@@ -75,6 +75,7 @@ int main(int argc, char** argv) {
   app.add_option("--config", config, "reader options (YAML)");
   app.add_option("--domain", domain, "DDS domain id (default: ROS_DOMAIN_ID, else 0)");
   app.add_option("--profiles", profiles, "Fast DDS XML profiles file");
+  app.add_option("--secure", secure_dir, rdogm::dds::kSecureOptionHelp);
   app.add_option("--wait-readers", wait_readers, "subscribers to wait for before the first scan")
       ->check(CLI::Range(0, 100));
   app.add_option("--match-timeout", match_timeout_s, "seconds to wait for them")
@@ -91,6 +92,7 @@ int main(int argc, char** argv) {
   if (ros2_input) {
     ros2.domain = domain;
     ros2.profiles_file = profiles;
+    ros2.security_dir = secure_dir;
     ros2.log_period_s = progress_period_s;
     ros2.wait_readers = wait_readers;
     ros2.match_timeout_s = match_timeout_s;
@@ -115,6 +117,7 @@ int main(int argc, char** argv) {
     popts.domain_id = rdogm::dds::resolveDomainId(domain);
     popts.name = "dogm_bridge";
     popts.profiles_file = profiles;
+    popts.security_dir = secure_dir;
     rdogm::dds::Participant participant(popts);
     rdogm::dds::Writer<rdogm_msgs::msg::RadarScanPubSubType> writer(
         participant, rdogm::dds::topics::kRadarScan, rdogm::dds::topics::radarScanLosslessQos());

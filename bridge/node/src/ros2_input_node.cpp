@@ -59,6 +59,7 @@ int runRos2Input(const Ros2InputOptions& options) {
     popts.domain_id = dds::resolveDomainId(options.domain);
     popts.name = "dogm_bridge";
     popts.profiles_file = options.profiles_file;
+    popts.security_dir = options.security_dir;
     dds::Participant participant(popts);
     namespace topics = dds::topics;
     dds::Writer<rdogm_msgs::msg::RadarScanPubSubType> writer(participant, topics::kRadarScan,

@@ -1,11 +1,12 @@
 #include "rdogm/dds/participant.hpp"
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
-#include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #ifndef RDOGM_CONFIG_DIR
 #define RDOGM_CONFIG_DIR "config"
@@ -42,6 +43,59 @@ std::string defaultProfilesFile() {
   return probe.good() ? path : std::string();
 }
 
+std::vector<std::pair<std::string, std::string>> securityProperties(
+    const std::string& security_dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path dir = fs::absolute(security_dir, ec);
+  if (security_dir.empty() || ec || !fs::is_directory(dir)) {
+    throw DdsError("security folder '" + security_dir + "' does not exist");
+  }
+  std::vector<std::string> uris;
+  for (const char* name : kSecurityFiles) {
+    const fs::path file = dir / name;
+    std::ifstream probe(file);
+    if (!probe.good()) {
+      throw DdsError("security folder '" + security_dir + "': cannot read " + name);
+    }
+    uris.push_back("file://" + file.lexically_normal().string());
+  }
+  const std::string auth = "dds.sec.auth.builtin.PKI-DH.";
+  const std::string access = "dds.sec.access.builtin.Access-Permissions.";
+  return {
+      {"dds.sec.auth.plugin", "builtin.PKI-DH"},
+      {auth + "identity_ca", uris[0]},
+      {auth + "identity_certificate", uris[1]},
+      {auth + "private_key", uris[2]},
+      {"dds.sec.access.plugin", "builtin.Access-Permissions"},
+      {access + "permissions_ca", uris[3]},
+      {access + "governance", uris[4]},
+      {access + "permissions", uris[5]},
+      {"dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC"},
+  };
+}
+
+namespace {
+
+/// Sets (or replaces) the participant properties that enable security.
+void applySecurity(const std::string& security_dir, fdds::DomainParticipantQos& qos) {
+  auto& properties = qos.properties().properties();
+  for (const auto& [name, value] : securityProperties(security_dir)) {
+    bool replaced = false;
+    for (auto& p : properties) {
+      if (p.name() == name) {
+        p.value() = value;
+        replaced = true;
+      }
+    }
+    if (!replaced) {
+      properties.emplace_back(name, value);
+    }
+  }
+}
+
+}  // namespace
+
 Participant::Participant(const ParticipantOptions& options) : domain_id_(options.domain_id) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
@@ -73,10 +127,19 @@ Participant::Participant(const ParticipantOptions& options) : domain_id_(options
     }
   }
   qos.name(options.name);
+  if (!options.security_dir.empty()) {
+    applySecurity(options.security_dir, qos);
+  }
   participant_ = factory->create_participant(options.domain_id, qos);
   if (participant_ == nullptr) {
     throw DdsError("cannot create a DDS participant on domain " +
-                   std::to_string(options.domain_id));
+                   std::to_string(options.domain_id) +
+                   (options.security_dir.empty()
+                        ? std::string()
+                        : " with the security files of '" + options.security_dir +
+                              "' (certificate not signed by the identity CA, a document not "
+                              "signed by the permissions CA, expired, or the domain not "
+                              "granted?)"));
   }
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);

@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
   rdogm::recorder::RecorderOptions opt;
   opt.reader_config = std::string(RDOGM_CONFIG_DIR) + "/sim/radarscenes_reader.yaml";
   std::optional<int> domain;
-  std::string profiles;
+  std::string profiles, secure_dir;
   double match_timeout_s = 60.0;
   app.add_option("--dataset", opt.dataset_dir, "RadarScenes-layout dataset folder")->required();
   app.add_option("--sequence", opt.sequence, "sequence name")->required();
@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
   app.add_option("--reader-config", opt.reader_config, "dataset reader options (YAML)");
   app.add_option("--domain", domain, "DDS domain id (default: ROS_DOMAIN_ID, else 0)");
   app.add_option("--profiles", profiles, "Fast DDS XML profiles file");
+  app.add_option("--secure", secure_dir, rdogm::dds::kSecureOptionHelp);
   app.add_option("--match-timeout", match_timeout_s, "seconds to wait for dogm_node")
       ->check(CLI::Range(0.0, 3600.0));
   try {
@@ -74,6 +75,7 @@ int main(int argc, char** argv) {
     popts.domain_id = rdogm::dds::resolveDomainId(domain);
     popts.name = "dogm_recorder";
     popts.profiles_file = profiles;
+    popts.security_dir = secure_dir;
     rdogm::dds::Participant participant(popts);
     rdogm::dds::Reader<rdogm_msgs::msg::DynamicGridPubSubType> grids(participant, topics::kGrid,
                                                                      topics::gridReaderAllQos());

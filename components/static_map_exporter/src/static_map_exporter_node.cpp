@@ -99,6 +99,7 @@ struct Options {
   std::string config = std::string(RDOGM_CONFIG_DIR) + "/static_map.yaml";
   std::optional<int> domain;
   std::string profiles;
+  std::string secure;
 };
 
 bool fileExists(const std::string& path) {
@@ -129,6 +130,7 @@ int main(int argc, char** argv) {
   app.add_option("--config", opt.config, "YAML parameters")->capture_default_str();
   app.add_option("--domain", opt.domain, "DDS domain id (default: ROS_DOMAIN_ID, else 0)");
   app.add_option("--profiles", opt.profiles, "Fast DDS XML profiles file");
+  app.add_option("--secure", opt.secure, rdogm::dds::kSecureOptionHelp);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
@@ -160,6 +162,13 @@ int main(int argc, char** argv) {
   }
   if (!opt.profiles.empty() && !fileExists(opt.profiles)) {
     return fail("--profiles: cannot read '" + opt.profiles + "'");
+  }
+  if (!opt.secure.empty()) {
+    try {
+      rdogm::dds::securityProperties(opt.secure);
+    } catch (const rdogm::dds::DdsError& e) {
+      return fail(std::string("--secure: ") + e.what());
+    }
   }
 
   std::unique_ptr<rdogm::static_map::StaticMapBuilder> builder;
@@ -198,6 +207,7 @@ int main(int argc, char** argv) {
     po.domain_id = domain;
     po.name = kName;
     po.profiles_file = opt.profiles;
+    po.security_dir = opt.secure;
     rdogm::dds::Participant participant(po);
     rdogm::dds::Writer<octomap_msgs::msg::OctomapPubSubType> writer(
         participant, rdogm::dds::topics::kOctomap, rdogm::dds::topics::octomapQos());

@@ -129,6 +129,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"radar_centric", "hsbof_rs"}));
   app.add_option("--domain", domain, "DDS domain id (default: ROS_DOMAIN_ID, else 0)");
   app.add_option("--profiles", profiles, "Fast DDS XML profiles file");
+  std::string secure_dir;
+  app.add_option("--secure", secure_dir, rdogm::dds::kSecureOptionHelp);
   app.add_option("--occupancy-rate", occupancy_rate_hz,
                  "rate of rt/dogm/occupancy in Hz (0: after every update)")
       ->check(CLI::Range(0.0, 1000.0));
@@ -172,6 +174,7 @@ int main(int argc, char** argv) {
     popts.domain_id = rdogm::dds::resolveDomainId(domain);
     popts.name = "dogm_node";
     popts.profiles_file = profiles;
+    popts.security_dir = secure_dir;
     rdogm::dds::Participant participant(popts);
     namespace topics = rdogm::dds::topics;
     // Polled, not a listener: the main thread takes a scan only when it is ready for it, so a

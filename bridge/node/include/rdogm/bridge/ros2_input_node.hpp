@@ -18,6 +18,7 @@ struct Ros2InputOptions {
   double match_timeout_s = 30.0;
   std::optional<int> domain;
   std::string profiles_file;
+  std::string security_dir;  ///< DDS Security identity folder (empty: off)
 };
 
 /// Runs until shutdown (or duration); returns the process exit code (0, or 2 with one line on

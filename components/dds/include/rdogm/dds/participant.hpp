@@ -7,6 +7,8 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -29,7 +31,29 @@ struct ParticipantOptions {
   /// Fast DDS XML profiles file. Empty: use RDOGM_DDS_PROFILES, then the project's default
   /// (config/dds/shm_large.xml of the source tree); a missing default falls back to Fast DDS's own.
   std::string profiles_file;
+  /// DDS Security (docs/security.md): the folder of one identity, as written by
+  /// config/security/make_test_pki.sh. Empty: no security properties are added (the profiles file
+  /// may still enable security itself, as config/dds/secure.xml does).
+  std::string security_dir;
 };
+
+/// The help text of every component's --secure option (one wording everywhere).
+inline constexpr const char* kSecureOptionHelp =
+    "DDS Security: folder of this component's identity (identity_ca.cert.pem, cert.pem, key.pem, "
+    "permissions_ca.cert.pem, governance.p7s, permissions.p7s; docs/security.md)";
+
+/// The files a security folder holds, in this order: identity CA, certificate, private key,
+/// permissions CA, governance, permissions.
+inline constexpr const char* kSecurityFiles[] = {
+    "identity_ca.cert.pem",    "cert.pem",       "key.pem",
+    "permissions_ca.cert.pem", "governance.p7s", "permissions.p7s"};
+
+/// The participant properties that enable Fast DDS's builtin security plugins (PKI-DH
+/// authentication, Access-Permissions access control, AES-GCM-GMAC cryptography) with the files
+/// of `security_dir`, as file:// URIs of absolute paths. Throws DdsError naming the first
+/// unreadable file.
+std::vector<std::pair<std::string, std::string>> securityProperties(
+    const std::string& security_dir);
 
 /// Resolves the domain id as every component does: the command line if given, else ROS_DOMAIN_ID,
 /// else 0. Throws DdsError for a value outside 0..232 (UDP ports stay valid up to 232).
