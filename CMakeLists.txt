@@ -15,7 +15,19 @@ set(RDOGM_SKIP_DIRS "" CACHE STRING "Developer aid: sub-folders to leave out of 
 option(RDOGM_CYCLONE_TESTS "Build the cross-vendor tests against Cyclone DDS" ON)
 option(RDOGM_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer (docs/reliability.md)" OFF)
 if(RDOGM_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # float-cast-overflow: part of clang's "undefined", not of GCC's (a double too large for an int
+  # cell index, found by tests/fuzz); no recovery, so every report fails its test.
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
+endif()
+option(RDOGM_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; instruments everything, docs/reliability.md)" OFF)
+if(RDOGM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "RDOGM_FUZZ needs clang: configure with CC=clang CXX=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -53,4 +65,7 @@ add_subdirectory(components)
 add_subdirectory(bridge)
 if(RDOGM_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(RDOGM_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -1,8 +1,12 @@
 # Generates Fast DDS type support from the IDL tree at build time (never committed).
 # fastddsgen 2.3 pitfalls handled here (see docs/dds.md): absolute input paths, an existing output
 # folder, one scratch folder per IDL file (it regenerates every included IDL next to its output, so
-# parallel runs into one folder race), and the <pkg>/msg/ tree mirrored in the output so the
-# generated `#include "std_msgs/msg/Header.h"` lines resolve.
+# parallel runs into one folder race) with its own temporary folder (-t; by default every run
+# preprocesses into /tmp/<basename>.idl.cc, so radar_msgs/RadarScan.idl and rdogm_msgs/RadarScan.idl
+# generated at the same time, or two build trees, read each other's), and the <pkg>/msg/ tree
+# mirrored in the output so the generated `#include "std_msgs/msg/Header.h"` lines resolve. Each
+# generated PubSubTypes.cxx is then patched so that a malformed sample cannot throw out of
+# DataReader::take (patch_type_support.cmake, docs/reliability.md "Fuzzing").
 
 find_program(FASTDDSGEN_EXECUTABLE fastddsgen REQUIRED)
 
@@ -30,12 +34,14 @@ foreach(rel ${RDOGM_IDL_FILES})
   add_custom_command(
     OUTPUT ${outs}
     COMMAND ${CMAKE_COMMAND} -E remove_directory ${scratch}
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${scratch} ${outdir}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${scratch} ${scratch}/tmp ${outdir}
     COMMAND ${FASTDDSGEN_EXECUTABLE} -typeros2 -cs -replace -I ${CMAKE_CURRENT_SOURCE_DIR}
-            -d ${scratch} ${CMAKE_CURRENT_SOURCE_DIR}/${rel} > ${scratch}.log 2>&1
+            -t ${scratch}/tmp -d ${scratch} ${CMAKE_CURRENT_SOURCE_DIR}/${rel} > ${scratch}.log 2>&1
     COMMAND ${CMAKE_COMMAND} -E copy ${scratch}/${type}.h ${scratch}/${type}.cxx
             ${scratch}/${type}PubSubTypes.h ${scratch}/${type}PubSubTypes.cxx ${outdir}/
-    DEPENDS ${ALL_IDL_ABS}
+    COMMAND ${CMAKE_COMMAND} -DFILE=${outdir}/${type}PubSubTypes.cxx -DTYPE=${type}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/patch_type_support.cmake
+    DEPENDS ${ALL_IDL_ABS} ${CMAKE_CURRENT_SOURCE_DIR}/patch_type_support.cmake
     COMMENT "fastddsgen ${rel}"
     VERBATIM)
   list(APPEND GEN_SOURCES ${outdir}/${type}.cxx ${outdir}/${type}PubSubTypes.cxx)

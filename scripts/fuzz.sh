@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Runs every libFuzzer target of tests/fuzz for a while from its seed corpus (docs/reliability.md,
+# "Fuzzing"). The build must exist: CC=clang CXX=clang++ cmake -S . -B build-fuzz -DRDOGM_FUZZ=ON
+# -DRDOGM_BUILD_TESTS=OFF -DRDOGM_BUILD_BENCH=OFF && cmake --build build-fuzz --target fuzz.
+# Usage: scripts/fuzz.sh [BUILD_DIR] [SECONDS_PER_TARGET] [TARGET...]
+#   defaults: build-fuzz, $RDOGM_FUZZ_SECONDS or 60, every target.
+# New inputs go to BUILD_DIR/fuzz-corpus/<target> (the seeds in tests/fuzz/corpus are only read),
+# a crashing input to BUILD_DIR/fuzz-artifacts/<target>/crash-*. Exit 1 when any target crashed,
+# leaked, hung (> 10 s on one input) or ran out of memory.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${1:-build-fuzz}"
+seconds="${2:-${RDOGM_FUZZ_SECONDS:-60}}"
+shift $(( $# < 2 ? $# : 2 ))
+targets=("$@")
+if [ ${#targets[@]} -eq 0 ]; then
+  targets=(radarscenes_json radarscenes_hdf5 ros2_input radar_scan)
+fi
+case "$build" in /*) ;; *) build="$root/$build" ;; esac
+export LSAN_OPTIONS="suppressions=$root/tests/sanitizers/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
+export UBSAN_OPTIONS="print_stacktrace=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
+failed=()
+for t in "${targets[@]}"; do
+  exe="$build/fuzz/fuzz_$t"
+  [ -x "$exe" ] || { echo "fuzz.sh: $exe not built" >&2; exit 2; }
+  corpus="$build/fuzz-corpus/$t"
+  artifacts="$build/fuzz-artifacts/$t"
+  mkdir -p "$corpus" "$artifacts"
+  log="$artifacts/run.log"
+  start=$(date +%s)
+  if "$exe" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+       -artifact_prefix="$artifacts/" "$corpus" "$root/tests/fuzz/corpus/$t" >"$log" 2>&1; then
+    runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log")
+    cov=$(grep -oE 'cov: [0-9]+' "$log" | tail -1)
+    echo "fuzz_$t: ok, ${runs:-?} runs in $(( $(date +%s) - start )) s, $cov"
+  else
+    echo "fuzz_$t: FAILED (log $log)" >&2
+    grep -E 'ERROR|SUMMARY|finding|runtime error|Test unit written' "$log" | head -8 >&2 || true
+    failed+=("$t")
+  fi
+done
+if [ ${#failed[@]} -gt 0 ]; then
+  echo "fuzz.sh: findings in ${failed[*]}" >&2
+  exit 1
+fi
