@@ -569,8 +569,13 @@ RunResult runOne(const Options& opt, const Transport& tr, const std::string& vie
     // dogm_node publishes the grid before it extracts the objects; an older node (objects first)
     // is recognised by its times, so the bench can compare both.
     const bool objects_first = n.extracted < n.snapshot;
+    // The occupancy view, when due, goes out between the grid and the extraction.
+    const bool occupancy_between =
+        n.occupancy_written > n.grid_written && n.occupancy_written < n.extracted;
+    const std::int64_t extract_start =
+        objects_first ? n.updated : (occupancy_between ? n.occupancy_written : n.grid_written);
     const double update = ms(n.updated - n.converted);
-    const double extraction = ms(n.extracted - (objects_first ? n.updated : n.grid_written));
+    const double extraction = ms(n.extracted - extract_start);
     stage["scan_delivery"].push_back(ms(n.taken - t_write[k]));
     stage["scan_convert"].push_back(ms(n.converted - n.taken));
     stage["filter_update"].push_back(update);
@@ -582,6 +587,9 @@ RunResult runOne(const Options& opt, const Transport& tr, const std::string& vie
     stage["grid_write_call"].push_back(ms(n.grid_written - n.grid_msg));
     stage["objects_markers_write"].push_back(
         ms(n.objects_written - (objects_first ? n.grid_written : n.extracted)));
+    if (occupancy_between) {
+      stage["occupancy_to_msg_write"].push_back(ms(n.occupancy_written - n.grid_written));
+    }
     not_cycle.push_back(total - update);
     sum_det += static_cast<double>(n.detections);
     sum_particles += static_cast<double>(n.particles);
@@ -688,9 +696,16 @@ void printReport(const std::vector<RunResult>& runs) {
         r.transport.c_str(), r.views.c_str(), r.sent, r.received, r.lost, r.e2e.median, r.e2e.p99,
         r.e2e.max, c.median, c.p99, r.not_cycle.median, r.not_cycle.p99, occ, oct, cpu);
   }
-  const char* order[] = {"scan_delivery",        "scan_convert",    "filter_update",
-                         "objects_before_grid",  "snapshot",        "grid_to_msg",
-                         "grid_transport",       "grid_write_call", "object_extraction",
+  const char* order[] = {"scan_delivery",
+                         "scan_convert",
+                         "filter_update",
+                         "objects_before_grid",
+                         "snapshot",
+                         "grid_to_msg",
+                         "grid_transport",
+                         "grid_write_call",
+                         "occupancy_to_msg_write",
+                         "object_extraction",
                          "objects_markers_write"};
   std::printf(
       "\nstage medians (p99) in ms: the grid e2e is the sum of the first seven; grid_transport is "

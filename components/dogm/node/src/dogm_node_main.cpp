@@ -3,8 +3,8 @@
 // a configurable rate the ROS 2 occupancy view (rt/dogm/occupancy).
 // --timing-csv FILE: one row per processed scan with the steady-clock (CLOCK_MONOTONIC, shared by
 // every process of the host) time of each stage, for dogm_wire_bench (docs/performance.md). Stage
-// order: taken, converted, updated, snapshot, grid_msg, grid_written, extracted, objects_written,
-// occupancy_written.
+// order: taken, converted, updated, snapshot, grid_msg, grid_written, [occupancy_written when due],
+// extracted, objects_written.
 // Thin node: it reads parameters, converts messages with rdogm_convert and calls the core.
 #include <CLI/CLI.hpp>
 
@@ -47,7 +47,7 @@ struct Stats {
   std::uint64_t scans = 0, grids = 0, objects = 0, invalid_msgs = 0, skipped_backwards = 0, resets = 0,
                 rejected_detections = 0, decimated_detections = 0;
   std::vector<double> cycle_ms;    ///< filter update + object extraction
-  std::vector<double> publish_ms;  ///< snapshot + grid conversion + grid/objects/markers writes
+  std::vector<double> publish_ms;  ///< snapshot, conversions and writes of grid, views, objects
 };
 
 std::int64_t steadyNs(Clock::time_point t) {
@@ -212,6 +212,15 @@ int main(int argc, char** argv) {
     const auto occupancy_period = std::chrono::duration_cast<Clock::duration>(
         std::chrono::duration<double>(occupancy_rate_hz > 0 ? 1.0 / occupancy_rate_hz : 0.0));
     bool occupancy_pending = false;
+    // The occupancy view of the current snapshot, when its period has passed.
+    auto publishOccupancyIfDue = [&](Clock::time_point now) {
+      if (!occupancy_writer || !occupancy_pending || now < next_occupancy) return;
+      rdogm::convert::toOccupancyGrid(snapshot, occupancy_msg);
+      occupancy_writer->write(occupancy_msg);
+      if (timing.enabled()) timing.current().occupancy_written = steadyNs(Clock::now());
+      occupancy_pending = false;
+      next_occupancy = now + occupancy_period;
+    };
 
     // One scan: convert, update, publish the grid (or count why it was not used).
     auto processScan = [&](Clock::time_point taken) {
@@ -266,13 +275,17 @@ int main(int argc, char** argv) {
       }
       const auto t_grid_written = Clock::now();
       if (timing.enabled()) tm.grid_written = steadyNs(t_grid_written);
+      // The occupancy view is a view of the same grid: out before the objects as well.
+      occupancy_pending = true;
+      publishOccupancyIfDue(t_grid_written);
       // The objects of the same time; consumers pair them with the grid by timestamp (the two
       // topics may arrive in either order).
+      const auto t_extract_start = Clock::now();
       const auto& objects = extractor.extract(filter, scan.timestamp_us);
       const auto t_extracted = Clock::now();
       if (timing.enabled()) tm.extracted = steadyNs(t_extracted);
       period.cycle_ms.push_back(std::chrono::duration<double, std::milli>(
-                                    (t_updated - t0) + (t_extracted - t_grid_written))
+                                    (t_updated - t0) + (t_extracted - t_extract_start))
                                     .count());
       rdogm::convert::toMsg(objects, scan.timestamp_us, objects_msg);
       while (!objects_writer.write(objects_msg) && objects_writer.matchedReaders() > 0) {
@@ -281,12 +294,12 @@ int main(int argc, char** argv) {
       markers_writer.write(markers_msg);
       const auto t_published = Clock::now();
       if (timing.enabled()) tm.objects_written = steadyNs(t_published);
-      period.publish_ms.push_back(std::chrono::duration<double, std::milli>(
-                                      (t_grid_written - t_updated) + (t_published - t_extracted))
-                                      .count());
+      period.publish_ms.push_back(
+          std::chrono::duration<double, std::milli>((t_extract_start - t_updated) +
+                                                    (t_published - t_extracted))
+              .count());
       ++period.grids;
       period.objects += objects.size();
-      occupancy_pending = true;
     };
 
     while (!rdogm::dds::shutdownRequested()) {
@@ -294,13 +307,7 @@ int main(int argc, char** argv) {
         processScan(Clock::now());
       }
       const auto now = Clock::now();
-      if (occupancy_writer && occupancy_pending && now >= next_occupancy) {
-        rdogm::convert::toOccupancyGrid(snapshot, occupancy_msg);
-        occupancy_writer->write(occupancy_msg);
-        if (timing.enabled()) timing.current().occupancy_written = steadyNs(Clock::now());
-        occupancy_pending = false;
-        next_occupancy = now + occupancy_period;
-      }
+      publishOccupancyIfDue(now);
       if (now >= next_log) {
         std::fprintf(stderr,
                      "dogm_node: %.1f scans/s, cycle median %.2f ms, publish median %.2f ms, "
