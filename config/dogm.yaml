@@ -28,6 +28,7 @@ state:
   sigma_d_m: 1.0              # eq. 6, paper value
   vr_threshold_mps: 0.5       # |v_r| above it counts as moving (paper Fig. 4)
   vr_noise_floor_mps: 0.1     # lower bound of the range-rate noise in P(v_r != 0) = Phi((|v_r| - thr) / sigma)
+  conflict_to_unknown: 1.0    # grid update: share of conflicting mass given to unknown (1 Yager, 0 Dempster); docs/algorithm.md 7
   free_mass_max: 1.0          # free evidence of one scan is at most this (a radar misses targets); 1 = eq. 7 as is
 
 correction:

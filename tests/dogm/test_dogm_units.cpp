@@ -147,6 +147,27 @@ TEST(BayesianUpdate, CombinationMatchesHandValuesWithConflictToUnknown) {
   EXPECT_NEAR(c[0] + c[1] + c[2] + c[3], 1.0, 1e-12);
 }
 
+TEST(BayesianUpdate, ConflictShareZeroIsDempstersRuleAndHalfIsBetween) {
+  const State4 prior = {0.5, 0.2, 0.2, 0.1};
+  const State4 meas = {0.6, 0.4, 0.0, 0.0};
+  // Same products as above (kept .88, conflict .12); Dempster divides them by .88.
+  const State4 d = combine(prior, meas, 0.0, 0.0);
+  EXPECT_NEAR(d[kF], 0.40 / 0.88, kTol);
+  EXPECT_NEAR(d[kS], 0.12 / 0.88, kTol);
+  EXPECT_NEAR(d[kD], 0.06 / 0.88, kTol);
+  EXPECT_NEAR(d[kU], 0.30 / 0.88, kTol);
+  // Half: .06 to unknown, .06 spread over the kept masses (factor 1 + .06/.88).
+  const State4 h = combine(prior, meas, 0.0, 0.5);
+  const double g = 1.0 + 0.06 / 0.88;
+  EXPECT_NEAR(h[kF], 0.40 * g, kTol);
+  EXPECT_NEAR(h[kU], 0.30 * g + 0.06, kTol);
+  EXPECT_NEAR(h[0] + h[1] + h[2] + h[3], 1.0, 1e-12);
+  // Total conflict stays ignorance under Dempster too (nothing to renormalise onto).
+  const State4 c = combine({0.0, 1.0, 0.0, 0.0}, {0.0, 0.0, 1.0, 0.0}, 1e-3, 0.0);
+  EXPECT_GT(c[kU], 0.99);
+  EXPECT_NEAR(c[0] + c[1] + c[2] + c[3], 1.0, 1e-12);
+}
+
 // ---------------------------------------------------------------- eq. 14 and Dynablox
 
 TEST(StateCorrection, Eq14ShiftsStaticToDynamicForAMovingCell) {
@@ -593,6 +614,8 @@ TEST(Config, BadValuesAreRefusedNamingTheKey) {
   EXPECT_NE(errorOf("grid: {size_m: 100.1}").find("grid.size_m"), std::string::npos);
   EXPECT_NE(errorOf("correction: {s_l: 1.5}").find("correction.s_l"), std::string::npos);
   EXPECT_NE(errorOf("state: {sigma_d_m: abc}").find("state.sigma_d_m"), std::string::npos);
+  EXPECT_NE(errorOf("state: {conflict_to_unknown: 2}").find("state.conflict_to_unknown"),
+            std::string::npos);
   EXPECT_NE(errorOf("state: {free_mass_max: 1.5}").find("state.free_mass_max"), std::string::npos);
   EXPECT_NE(errorOf("ism: {implicit_free_weight: -0.1}").find("ism.implicit_free_weight"),
             std::string::npos);

@@ -110,7 +110,7 @@ State4 CellStateModel::cellVector(MeasClass cls, double d_m, double p_moving,
   }
 }
 
-State4 combine(const State4& p, const State4& m, double min_p) {
+State4 combine(const State4& p, const State4& m, double min_p, double conflict_to_unknown) {
   // Conjunctive combination of evidence on single states; U is the whole frame (ignorance).
   State4 o;
   o[kF] = p[kF] * (m[kF] + m[kU]) + p[kU] * m[kF];
@@ -120,8 +120,19 @@ State4 combine(const State4& p, const State4& m, double min_p) {
   // Conflict (e.g. a free cell measured occupied) becomes unknown (Yager's rule) instead of being
   // renormalised away: a cell that changes its state passes through "unknown" instead of the old
   // state absorbing the new evidence.
-  const double conflict = 1.0 - (o[kU] + o[kF] + o[kS] + o[kD]);
-  if (conflict > 0.0) o[kU] += conflict;
+  const double kept = o[kU] + o[kF] + o[kS] + o[kD];
+  const double conflict = 1.0 - kept;
+  if (conflict > 0.0) {
+    // The share conflict_to_unknown goes to unknown (Yager); the rest is renormalised away
+    // (Dempster: spread over the agreeing masses in proportion). Total conflict: all unknown.
+    const double to_u = kept > 1e-9 ? conflict_to_unknown * conflict : conflict;
+    o[kU] += to_u;
+    const double rest = conflict - to_u;
+    if (rest > 0.0) {
+      const double g = 1.0 + rest / kept;
+      for (int k = 0; k < 4; ++k) o[k] = k == kU ? (o[k] - to_u) * g + to_u : o[k] * g;
+    }
+  }
   double s2 = 0.0;
   for (int k = 0; k < 4; ++k) {
     o[k] = o[k] < min_p ? min_p : o[k];
@@ -132,13 +143,14 @@ State4 combine(const State4& p, const State4& m, double min_p) {
   return o;
 }
 
-void updateGrid(const MeasurementGrid& meas, CellGrid& grid, double min_p) {
+void updateGrid(const MeasurementGrid& meas, CellGrid& grid, double min_p,
+                double conflict_to_unknown) {
   const std::size_t n = meas.size();
   for (std::size_t k = 0; k < n; ++k) {
     const int c = meas.cell[k];
     const State4 prior = {grid.p_unknown[c], grid.p_free[c], grid.p_static[c], grid.p_dynamic[c]};
     const State4 m = {meas.m_u[k], meas.m_f[k], meas.m_s[k], meas.m_d[k]};
-    const State4 o = combine(prior, m, min_p);
+    const State4 o = combine(prior, m, min_p, conflict_to_unknown);
     grid.p_unknown[c] = static_cast<float>(o[kU]);
     grid.p_free[c] = static_cast<float>(o[kF]);
     grid.p_static[c] = static_cast<float>(o[kS]);

@@ -473,7 +473,7 @@ UpdateResult DogmFilter::update(const RadarScanData& scan) {
   }
   // 3) measurement grid correction (eq. 14), Bayesian update, false static detection
   if (p_.correction.enabled) r.corrected_cells = correction_.apply(meas_, particles_);
-  updateGrid(meas_, cells_, p_.time.min_state_probability);
+  updateGrid(meas_, cells_, p_.time.min_state_probability, p_.state.conflict_to_unknown);
   converted_.clear();
   if (p_.dynablox.enabled) r.false_static_cells = dynablox_.apply(meas_, cells_, &converted_);
   for (const std::int32_t c : converted_) converted_flag_[c] = 1;

@@ -64,9 +64,13 @@ class CellStateModel {
 
 /// Conjunctive combination of [U, F, S, D] vectors (U = ignorance), conflict to U (Yager), then
 /// every state floored at min_p and the result renormalised.
-State4 combine(const State4& prior, const State4& meas, double min_p);
+/// conflict_to_unknown in [0, 1]: the share of the conflicting mass given to unknown (1: Yager's
+/// rule), the rest renormalised away (0: Dempster's rule).
+State4 combine(const State4& prior, const State4& meas, double min_p,
+               double conflict_to_unknown = 1.0);
 
 /// Applies combine() to every cell of the measurement grid.
-void updateGrid(const MeasurementGrid& meas, CellGrid& grid, double min_p);
+void updateGrid(const MeasurementGrid& meas, CellGrid& grid, double min_p,
+                double conflict_to_unknown = 1.0);
 
 }  // namespace rdogm::dogm

@@ -48,6 +48,8 @@ struct StateParams {
   double vr_threshold_mps = 0.5;    ///< |v_r| above it means moving (Fig. 4)
   double vr_noise_floor_mps = 0.1;  ///< lower bound of the range-rate noise in P(v_r != 0)
   bool rcs_weighting = true;        ///< eqs. 10-12
+  double conflict_to_unknown =
+      1.0;                     ///< grid update: share of conflict to unknown (1 Yager, 0 Dempster)
   double free_mass_max = 1.0;  ///< free evidence of one scan is at most this (radars miss targets)
 };
 
