@@ -2,12 +2,13 @@
 // config/security/make_test_pki.sh (and a second, foreign one); the components run as processes
 // with --secure.
 // 1. Secured bridge -> dogm_node -> exporter and a secured viewer: every scan becomes a grid the
-//    viewer receives; the exporter integrates every grid; pipeline.sh --secure scores every frame.
+//    viewer receives; the exporter receives every grid; pipeline.sh --secure scores every frame.
 // 2. Outsiders (a plain participant without certificate; a certificate of another CA) never
 //    match: they receive no grid while grids flow, and the node never sees their scans.
 // 3. A valid identity without permission for a topic (occupancy_viewer) is refused there: Fast DDS
 //    2.9 fails create_datareader / create_datawriter; on the topic it may read it gets data.
-// 4. config/dds/secure.xml, the profiles-file way, is the same thing as --secure.
+// 4. config/dds/secure.xml, the profiles-file way, is the same thing as --secure; a bad --secure
+//    folder is exit 2 with one line.
 // 5. The cost of security (discovery time, grid latency) is measured and printed, not asserted.
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -425,6 +426,45 @@ TEST_F(Security, SecureXmlProfileIsTheSameAsTheSecureOption) {
   EXPECT_EQ(stop(node), 0) << log("node.log");
 }
 
+TEST_F(Security, BadSecurityFolderExitsWithCodeTwoNamingTheProblem) {
+  const std::string bin = RDOGM_BIN_DIR;
+  const std::string domain = std::to_string(rdogm::test::testDomain() + kPipelineDomain);
+  // A folder that does not exist.
+  EXPECT_EQ(waitExit(spawn({bin + "/dogm_node", "--domain", domain, "--secure", "/nonexistent/id"},
+                           "missing.log"),
+                     std::chrono::seconds(20)),
+            2);
+  EXPECT_NE(log("missing.log").find("dogm_node: security folder '/nonexistent/id' does not exist"),
+            std::string::npos)
+      << log("missing.log");
+  // A folder without its permissions: refused before DDS starts.
+  const fs::path partial = dir_ / "partial";
+  fs::copy(identity("static_map_exporter"), partial);
+  fs::remove(partial / "permissions.p7s");
+  EXPECT_EQ(waitExit(spawn({bin + "/static_map_exporter", "--out", (dir_ / "map.bt").string(),
+                            "--domain", domain, "--secure", partial.string()},
+                           "partial.log"),
+                     std::chrono::seconds(20)),
+            2);
+  EXPECT_NE(log("partial.log").find("cannot read permissions.p7s"), std::string::npos)
+      << log("partial.log");
+  EXPECT_FALSE(fs::exists(dir_ / "map.bt"));
+  // Complete but inconsistent: another identity's private key. Fast DDS refuses the participant.
+  const fs::path mixed = dir_ / "mixed";
+  fs::copy(identity("dogm_node"), mixed);
+  fs::copy_file(identity("bridge") + "/key.pem", mixed / "key.pem",
+                fs::copy_options::overwrite_existing);
+  EXPECT_EQ(waitExit(spawn({bin + "/dogm_node", "--domain", domain, "--secure", mixed.string()},
+                           "mixed.log"),
+                     std::chrono::seconds(20)),
+            2);
+  EXPECT_NE(log("mixed.log")
+                .find("dogm_node: cannot create a DDS participant on domain " + domain +
+                      " with the security files of"),
+            std::string::npos)
+      << log("mixed.log");
+}
+
 // ---- cost of security -----------------------------------------------------------------------
 
 constexpr int kCostGrids = 100;  // 5 s at 20 Hz
@@ -436,15 +476,24 @@ std::int64_t nowNs() {
 }
 
 /// Child process: a dogm_node-like writer of kCostGrids 500 x 500 grids at 20 Hz (send time in the
-/// stamp). `security_dir` "-" means plain. Exit 0 when every grid was acknowledged.
-int runCostWriter(const std::string& security_dir, int domain) {
+/// stamp), started when the reader is already up. `security_dir` "-" means plain. Writes "create_ms
+/// match_ms" (its participant's creation; from its writer's creation to the match with the waiting
+/// reader, i.e. discovery plus, when secure, the authentication handshake) into `result_file`.
+/// Exit 0 when every grid was acknowledged.
+int runCostWriter(const std::string& security_dir, int domain, const std::string& result_file) {
+  const auto t0 = Clock::now();
   rdogm::dds::ParticipantOptions o;
   o.domain_id = domain;
   o.name = "cost_writer";
   if (security_dir != "-") o.security_dir = security_dir;
   rdogm::dds::Participant participant(o);
+  const auto t_created = Clock::now();
   rdogm::dds::Writer<GridType> writer(participant, topics::kGrid, topics::gridWriterQos());
+  const auto t_writer = Clock::now();
   if (!writer.waitForMatch(1, std::chrono::seconds(30))) return 3;
+  std::ofstream(result_file)
+      << std::chrono::duration<double, std::milli>(t_created - t0).count() << " "
+      << std::chrono::duration<double, std::milli>(Clock::now() - t_writer).count() << "\n";
   rdogm_msgs::msg::DynamicGrid g;
   const std::size_t n = static_cast<std::size_t>(kCostCells) * kCostCells;
   g.width(kCostCells);
@@ -473,31 +522,24 @@ int runCostWriter(const std::string& security_dir, int domain) {
 }
 
 struct Cost {
-  double create_ms = 0, discovery_ms = 0, median_ms = 0, p99_ms = 0;
+  double create_ms = -1, discovery_ms = -1, median_ms = 0, p99_ms = 0;
   std::size_t received = 0;
   bool in_order = true;
+  int writer_exit = -1;
 };
 
-Cost measureCost(const std::string& writer_dir, const std::string& reader_dir, int domain) {
+Cost measureCost(const std::string& writer_dir, const std::string& reader_dir, int domain,
+                 const fs::path& result_file) {
   Cost c;
-  const auto t0 = Clock::now();
-  const std::string domain_arg = std::to_string(domain);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    execl("/proc/self/exe", "cost_writer", "--cost-writer", writer_dir.c_str(), domain_arg.c_str(),
-          static_cast<char*>(nullptr));
-    _exit(127);
-  }
   std::vector<double> latency_ms;
   int expected = 0;
+  pid_t pid = -1;
   {
-    const auto t_create = Clock::now();
     rdogm::dds::ParticipantOptions o;
     o.domain_id = domain;
     o.name = "cost_reader";
     o.security_dir = reader_dir;
     rdogm::dds::Participant participant(o);
-    c.create_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_create).count();
     rdogm::dds::Reader<GridType> reader(
         participant, topics::kGrid, topics::gridReaderAllQos(),
         [&](const rdogm_msgs::msg::DynamicGrid& g) {
@@ -508,14 +550,20 @@ Cost measureCost(const std::string& writer_dir, const std::string& reader_dir, i
           c.in_order = c.in_order && static_cast<int>(g.sensor_id()) == expected;
           ++expected;
         });
+    const std::string domain_arg = std::to_string(domain);
+    pid = fork();
+    if (pid == 0) {
+      execl("/proc/self/exe", "cost_writer", "--cost-writer", writer_dir.c_str(),
+            domain_arg.c_str(), result_file.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
     if (reader.waitForMatch(1, std::chrono::seconds(30))) {
-      c.discovery_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
       rdogm::dds::detail::waitUntil([&] { return reader.received() >= kCostGrids; },
                                     std::chrono::seconds(30));
     }
   }
-  int status = 0;
-  waitpid(pid, &status, 0);
+  c.writer_exit = rdogm::test::waitProcess(pid, std::chrono::seconds(30));
+  std::ifstream(result_file) >> c.create_ms >> c.discovery_ms;
   c.received = latency_ms.size();
   if (!latency_ms.empty()) {
     std::sort(latency_ms.begin(), latency_ms.end());
@@ -526,17 +574,21 @@ Cost measureCost(const std::string& writer_dir, const std::string& reader_dir, i
 }
 
 TEST_F(Security, CostOfSecurityOnDiscoveryAndGridLatencyIsMeasured) {
-  const Cost plain = measureCost("-", "", rdogm::test::testDomain() + kCostPlainDomain);
-  const Cost secure = measureCost(identity("dogm_node"), identity("viewer"),
-                                  rdogm::test::testDomain() + kCostSecureDomain);
+  const Cost plain =
+      measureCost("-", "", rdogm::test::testDomain() + kCostPlainDomain, dir_ / "plain.txt");
+  const Cost secure =
+      measureCost(identity("dogm_node"), identity("viewer"),
+                  rdogm::test::testDomain() + kCostSecureDomain, dir_ / "secure.txt");
   for (const auto& [name, c] : {std::pair<const char*, const Cost&>{"plain", plain},
                                 std::pair<const char*, const Cost&>{"secure", secure}}) {
     std::printf(
-        "[ security ] %-6s participant created in %.1f ms, matched %.0f ms after the writer "
-        "process started; %zu/%d grids of 1.07 MB, latency median %.2f ms, p99 %.2f ms\n",
+        "[ security ] %-6s participant created in %.1f ms, writer matched the waiting reader in "
+        "%.1f ms; %zu/%d grids of 1.07 MB at 20 Hz, latency median %.2f ms, p99 %.2f ms\n",
         name, c.create_ms, c.discovery_ms, c.received, kCostGrids, c.median_ms, c.p99_ms);
   }
   // Delivery is asserted; times are printed for docs/security.md (a shared machine is noisy).
+  EXPECT_EQ(plain.writer_exit, 0);
+  EXPECT_EQ(secure.writer_exit, 0);
   EXPECT_EQ(plain.received, static_cast<std::size_t>(kCostGrids));
   EXPECT_EQ(secure.received, static_cast<std::size_t>(kCostGrids));
   EXPECT_TRUE(plain.in_order);
@@ -546,8 +598,8 @@ TEST_F(Security, CostOfSecurityOnDiscoveryAndGridLatencyIsMeasured) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc == 4 && std::string(argv[1]) == "--cost-writer") {
-    return runCostWriter(argv[2], std::atoi(argv[3]));
+  if (argc == 5 && std::string(argv[1]) == "--cost-writer") {
+    return runCostWriter(argv[2], std::atoi(argv[3]), argv[4]);
   }
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
