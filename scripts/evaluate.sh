@@ -89,7 +89,9 @@ for name, key, paper in (("Recall", "recall", paperR), ("Precision", "precision"
 w("\n## Where the false positives come from (unmatched predictions of Table I)\n")
 w("fragment = within 6 m of a ground-truth object that another prediction already matched; near = within 6 m of "
   "an unmatched ground truth (centre error ≥ 2 m); false dynamic = no ground truth within 6 m (static structure or "
-  "clutter whose cells became dynamic). Class = share of Table I matches with the right class.\n")
+  "clutter whose cells became dynamic). Class = share of Table I matches with the right class. The cycle times are "
+  "wall times of this evaluation run (cycle + object extraction), disturbed by whatever else the machine runs; "
+  "docs/performance.md has the benchmark numbers.\n")
 w("| scenario | method | predictions | unmatched | fragments | near | false dynamic | class correct | clusters/frame | particles clustered/frame | extraction median (ms) | cycle median / p99 (ms) |")
 w("|---|---|---|---|---|---|---|---|---|---|---|---|")
 for s in S:
@@ -113,33 +115,33 @@ cv, cp, ur = met[("crossing_vehicle", "radar_centric")], met[("crossing_pedestri
 dcv, dcp, dur = dia[("crossing_vehicle", "radar_centric")], dia[("crossing_pedestrian", "radar_centric")], dia[("urban", "radar_centric")]
 def share(d, k): return 100.0 * d[k] / d["unmatched_predictions"] if d["unmatched_predictions"] else 0.0
 w("## What limits the numbers\n")
-w(f"- **Precision: false dynamic cells dominate.** Of the unmatched predictions, {share(dcv,'false_dynamic'):.0f} % "
+w(f"- **Precision: false dynamic cells still dominate.** Of the unmatched predictions, {share(dcv,'false_dynamic'):.0f} % "
   f"(crossing vehicle), {share(dcp,'false_dynamic'):.0f} % (crossing pedestrian) and {share(dur,'false_dynamic'):.0f} % (urban) have no "
   f"ground truth within 6 m; fragments are {share(dcv,'fragments'):.0f} / {share(dcp,'fragments'):.0f} / {share(dur,'fragments'):.0f} %. "
-  "They are patches of cells on static structure (facades, parked cars, poles) whose most probable state is dynamic. "
-  "Measured with copies of config/dogm.yaml (crossing vehicle, earlier core revision, object filters off): switching off "
-  "`false_static_detection` (Radar-Dynablox) cut these clusters from ≈ 6 900 to ≈ 1 000 and switching off "
-  "`measurement_correction` (eq. 14) to ≈ 1 600: Radar-Dynablox turns wall cells that flicker between free and static "
-  "(radar noise, `t_static_cycles`/`t_free_cycles` = 4, `free_confidence` 0.8) into dynamic cells, the particles born "
-  "there get velocities, and eq. 14 (`correction.velocity_threshold_mps` 0.5) then keeps them dynamic because their "
-  "mean particle speed is high. The paper names the same cause (\"the Radar-Dynablox occasionally generates false dynamic cells\"). "
-  "The extractor fights them with the cluster filters (mass ≥ 6, mean P(dyn) ≥ 0.65) and the motion proof (docs/objects.md); "
-  "it cannot remove them without losing the small, weak pedestrian clusters.")
+  "Until session 2 most of them were Radar-Dynablox conversions of wall-edge cells that flicker between free and static "
+  "(the footprint's near edge moves with the range noise): with `dynablox.t_free_cycles` 4 and `free_confidence` 0.8, "
+  "243 false dynamic cells per frame lay on static structure in the standing-pedestrian scene, 0.9 with Radar-Dynablox off. "
+  "With the current 12 observations at 0.95 (docs/algorithm.md, choice 9) the crossing car's unmatched predictions fell "
+  "from 831 to about a quarter. What is left is mostly the particle smear around and behind moving objects (cells 0–4 m "
+  "outside the true box, with particles, no detection within 1 m in the last 0.5 s) and far specks; the extractor's "
+  "motion proof (docs/objects.md) removes most far ones, at the price of the first 0.5 s of every track.")
 w(f"- **Crossing pedestrian: the filter does not see the pedestrian.** Recall {100*cp['table1']['recall']:.1f} % "
-  "(target ≥ 85 %). Measured around the true centre (1 m disc, 81 cells): most cells are *free*, not occupied, in "
-  "most frames (`dogm_eval --details`, gt_details.csv). The pedestrian's few detections have a low RCS (−6 dBsm against "
-  "8–15 dBsm of cars and walls in the same scan), so eq. 11–12 (`modifications.rcs_weighting`) pull its measurement "
-  "towards 0.5, while the Radar-FOV free space (`ism.implicit_free_max_range_m`, sensors seeing past it) marks the "
-  "same cells free; with `rcs_weighting: false` recall rose to ≈ 29 % (with many more false dynamic cells). Nothing "
-  "the extractor does can recover an object that has no dynamic cells; Δv of the few matches is poor because their "
-  "particles have not converged.")
+  "(target ≥ 85 %). Measured on its true box (session 2 diagnostics): the cells are *free* in 64 % of the frames, "
+  "dynamic in 3 %, with or without Radar-Dynablox. A pedestrian's occupied evidence per detection is only "
+  "f_d(0)·rcs' ≈ 0.4 · 0.45 ≈ 0.17 (eq. 6 is a density with peak 0.4 at σ_d = 1; eq. 11 puts its −6 dBsm at ≈ 0.45 of the "
+  "scan's RCS span), while a scan that misses it (p_detect 0.6–0.85 per radar) marks the same cells free with mass ≈ 1 "
+  "(eq. 7, implicit free space). Bounding the free evidence (`state.free_mass_max` 0.3) turns the cells *unknown* "
+  "(Yager's rule sends the free/occupied conflict there); with Dempster's rule as well (`state.conflict_to_unknown` 0) "
+  "the box is dynamic in 67 % of the frames and recall reaches ≈ 23 % at ≈ 40 % precision, but the crossing car loses "
+  "precision (0.75 → 0.69) — not yet a default.")
 w(f"- **Crossing vehicle** reaches recall {100*cv['table1']['recall']:.1f} % (target 95 %), precision "
   f"{100*cv['table1']['precision']:.1f} % (target 80 %), Δx {cv['table1']['dx_m']:.2f} m, Δv {cv['table1']['dv_mps']:.2f} m/s, "
-  f"{cv['table1']['mean_particles']:.0f} particles. Recall is lost in the first 0.5 s of each track (motion proof; "
-  "with `report_unproven: true` recall is ≈ 96 % at ≈ 29 % precision) and where the car's cluster merges with neighbouring "
-  "false dynamic patches. Its cluster is 5–25 m long: particles with wrong velocities smear it along the track "
-  "(`particles.velocity_noise_mps_per_sqrt_s` 1.0 and births with random tangential velocity), which is also why "
-  "`filter.max_length_m` must stay large.")
+  f"{cv['table1']['mean_particles']:.0f} particles. Recall is lost in the first 0.5 s of each track (the motion proof: "
+  "with `report_unproven: true` recall is ≈ 97 % at ≈ 63 % precision); with `dynablox.t_free_cycles` 24 precision "
+  "is ≈ 81 % at recall ≈ 85 %. Single-seed results move by a few points with bit-level changes of the arithmetic, so "
+  "differences below ≈ 0.05 are not evidence. Its cluster is 5–25 m long: particles with wrong velocities smear it "
+  "along the track (`particles.velocity_noise_mps_per_sqrt_s` 1.0 and births with random tangential velocity), which "
+  "is also why `filter.max_length_m` must stay large.")
 hs_cv = met[("crossing_vehicle", "hsbof_rs")]["table1"]
 w(f"- **HSBOF-RS gap is larger than in the paper** (recall {100*hs_cv['recall']:.1f} % vs the paper's 61 %, "
   f"{hs_cv['mean_particles']:.0f} particles). Around the crossing car's centre the baseline grid is ≈ 80 % unknown, "
