@@ -111,7 +111,10 @@ TEST(Pipeline, CrossingCarOverDdsWritesEveryOutputAndMatchesInProcess) {
       e["table1"]["precision"].get<double>());
   EXPECT_NEAR(recall, e["table1"]["recall"].get<double>(), 0.05);
   EXPECT_NEAR(m["table1"]["precision"].get<double>(), e["table1"]["precision"].get<double>(), 0.05);
-  EXPECT_GE(recall, 0.9) << "recall of the crossing car over DDS (issue 7; measured 0.9001)";
+  EXPECT_GE(recall, 0.9) << "recall of the crossing car over DDS (issue 7; measured 0.908)";
+  EXPECT_GE(m["table1"]["precision"].get<double>(), 0.7)
+      << "precision of the crossing car over DDS (issue 5: 0.483 before the Radar-Dynablox "
+         "ever-free change, 0.750 after)";
   fs::remove_all(dir);
 }
 
