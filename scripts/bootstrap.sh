@@ -14,6 +14,7 @@ PACKAGES=(
   libnanoflann-dev
   cyclonedds-dev cyclonedds-tools
   libgtest-dev libgmock-dev googletest libbenchmark-dev
+  clang libclang-rt-14-dev
   iproute2 util-linux procps
   openssl
   ffmpeg
