@@ -9,7 +9,8 @@ add_executable(dogm_wire_bench dogm_wire_bench.cpp synthetic_scene.cpp)
 target_link_libraries(dogm_wire_bench PRIVATE rdogm_radarscenes rdogm_convert rdogm_dds rdogm_msgs
                       nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads)
 target_compile_options(dogm_wire_bench PRIVATE ${RDOGM_WARNINGS})
-target_compile_definitions(dogm_wire_bench PRIVATE RDOGM_CONFIG_DIR="${RDOGM_CONFIG_DIR}")
+target_compile_definitions(dogm_wire_bench PRIVATE RDOGM_CONFIG_DIR="${RDOGM_CONFIG_DIR}"
+                           RDOGM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # It starts these processes (from its own bin folder).
 add_dependencies(dogm_wire_bench dogm_node static_map_exporter dogm_sim)
 

@@ -54,6 +54,9 @@
 #ifndef RDOGM_CONFIG_DIR
 #define RDOGM_CONFIG_DIR "config"
 #endif
+#ifndef RDOGM_SOURCE_DIR
+#define RDOGM_SOURCE_DIR "."
+#endif
 
 namespace {
 
@@ -114,7 +117,24 @@ Json toJson(const Summary& s) {
 struct Child {
   pid_t pid = -1;
   fs::path log;
+  int exit_code = 0;  ///< once reaped: exit code or 128 + signal
 };
+
+int decodeStatus(int status) {
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return -1;
+}
+
+/// True while the child runs; reaps it (keeping its exit code) once it has ended.
+bool alive(Child& c) {
+  if (c.pid <= 0) return false;
+  int status = 0;
+  if (waitpid(c.pid, &status, WNOHANG) != c.pid) return true;
+  c.exit_code = decodeStatus(status);
+  c.pid = -1;
+  return false;
+}
 
 /// Starts args[0] with stdout and stderr into `log` (fork + exec; only async-signal-safe calls in
 /// the child, since this process runs Fast DDS threads).
@@ -138,7 +158,7 @@ Child spawn(const std::vector<std::string>& args, const fs::path& log) {
 
 /// Exit code, 128 + signal, or -1 on timeout (the child is then killed).
 int waitChild(Child& c, std::chrono::milliseconds timeout) {
-  if (c.pid <= 0) return 0;
+  if (c.pid <= 0) return c.exit_code;
   const auto deadline = Clock::now() + timeout;
   int status = 0;
   while (true) {
@@ -153,12 +173,9 @@ int waitChild(Child& c, std::chrono::milliseconds timeout) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   c.pid = -1;
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-  return -1;
+  c.exit_code = decodeStatus(status);
+  return c.exit_code;
 }
-
-bool alive(const Child& c) { return c.pid > 0 && waitpid(c.pid, nullptr, WNOHANG) == 0; }
 
 /// User + system CPU seconds of a running process (/proc/PID/stat), or -1.
 double cpuSeconds(pid_t pid) {
@@ -464,15 +481,26 @@ RunResult runOne(const Options& opt, const Transport& tr, const std::string& vie
                                octomaps.add(stampUs(m.header().stamp()), m.data().size());
                              });
     }
-    const auto match_timeout = std::chrono::seconds(30);
-    bool matched = scan_writer.waitForMatch(1, match_timeout) &&
-                   grid_reader.waitForMatch(1, match_timeout) &&
-                   objects_reader.waitForMatch(1, match_timeout);
-    if (matched && res.views_on) {
-      matched = occupancy_reader->waitForMatch(1, match_timeout) &&
-                octomap_reader->waitForMatch(1, match_timeout);
-    }
-    if (!matched || !alive(node)) {
+    // Every endpoint matched, or a child ended (bad config, ...), or 30 s passed.
+    bool children_alive = true;
+    const bool matched = rdogm::dds::detail::waitUntil(
+        [&] {
+          children_alive = alive(node) && (!res.views_on || alive(exporter));
+          return !children_alive ||
+                 (scan_writer.matchedReaders() >= 1 && grid_reader.matchedWriters() >= 1 &&
+                  objects_reader.matchedWriters() >= 1 &&
+                  (!res.views_on || (occupancy_reader->matchedWriters() >= 1 &&
+                                     octomap_reader->matchedWriters() >= 1)));
+        },
+        std::chrono::seconds(30));
+    if (!children_alive) {
+      const Child& dead = node.pid <= 0 ? node : exporter;
+      std::string first;
+      std::ifstream log(dead.log);
+      std::getline(log, first);
+      res.problem = dead.log.filename().string() + ": exited (" + std::to_string(dead.exit_code) +
+                    "): " + first;
+    } else if (!matched) {
       res.problem =
           "dogm_node (or the exporter) did not match within 30 s; see " + node.log.string();
     } else {
@@ -793,6 +821,25 @@ int fail(const std::string& message) {
   return 2;
 }
 
+/// The source tree's commit ("+" when it has uncommitted changes), for the record.
+std::string sourceCommit() {
+  auto run = [](const std::string& cmd) {
+    std::string out;
+    if (std::FILE* p = popen(cmd.c_str(), "r")) {
+      char buf[128];
+      while (std::fgets(buf, sizeof buf, p) != nullptr) out += buf;
+      pclose(p);
+    }
+    return out;
+  };
+  const std::string git = std::string("git -C '") + RDOGM_SOURCE_DIR + "' ";
+  std::string head = run(git + "rev-parse --short HEAD 2>/dev/null");
+  while (!head.empty() && (head.back() == '\n' || head.back() == ' ')) head.pop_back();
+  if (head.empty()) return "unknown";
+  const bool dirty = !run(git + "status --porcelain --untracked-files=no 2>/dev/null").empty();
+  return dirty ? head + "+" : head;
+}
+
 std::string selfDir() {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
@@ -998,6 +1045,7 @@ int main(int argc, char** argv) {
   if (!opt.json_out.empty()) {
     Json j;
     j["bench"] = kName;
+    j["source_commit"] = sourceCommit();
     j["machine"] = {{"cpu", cpuModel()},
                     {"cores", sysconf(_SC_NPROCESSORS_ONLN)},
                     {"load_average_start", load_start}};
