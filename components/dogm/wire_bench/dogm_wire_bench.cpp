@@ -369,6 +369,8 @@ struct RunResult {
   std::string transport, profiles, views;
   std::string load_before, load_after;
   std::size_t sent = 0, received = 0, lost = 0, duplicates = 0, unknown = 0, late_writes = 0;
+  /// Timed scans that waited for the node longer than one scan period (the node was behind).
+  std::size_t behind = 0;
   double stream_s = 0;
   Summary e2e, not_cycle, write_call, objects_latency;
   std::size_t objects_received = 0;
@@ -605,6 +607,7 @@ RunResult runOne(const Options& opt, const Transport& tr, const std::string& vie
     const double update = ms(n.updated - n.converted);
     const double extraction = ms(n.extracted - extract_start);
     stage["scan_delivery"].push_back(ms(n.taken - t_write[k]));
+    if (opt.rate_hz > 0 && ms(n.taken - t_write[k]) > 1000.0 / opt.rate_hz) ++res.behind;
     stage["scan_convert"].push_back(ms(n.converted - n.taken));
     stage["filter_update"].push_back(update);
     stage["object_extraction"].push_back(extraction);
@@ -765,12 +768,12 @@ void printReport(const std::vector<RunResult>& runs) {
   for (const RunResult& r : runs) {
     std::printf(
         "%s/%s: objects e2e median %.2f ms, p99 %.2f ms (%zu received); grid %zu B, %zu "
-        "detections/scan, %zu particles, occupancy %zu B, octomap %zu B, late writes %zu, "
-        "load %s -> %s%s%s\n",
+        "detections/scan, %zu particles, occupancy %zu B, octomap %zu B, scans that waited "
+        "longer than a period (node behind) %zu of %zu, late writes %zu, load %s -> %s%s%s\n",
         r.transport.c_str(), r.views.c_str(), r.objects_latency.median, r.objects_latency.p99,
         r.objects_received, r.grid_bytes, r.mean_detections, r.mean_particles, r.occupancy_bytes,
-        r.octomap_bytes, r.late_writes, r.load_before.c_str(), r.load_after.c_str(),
-        r.ok ? "" : "  FAILED: ", r.ok ? "" : r.problem.c_str());
+        r.octomap_bytes, r.behind, r.e2e.n, r.late_writes, r.load_before.c_str(),
+        r.load_after.c_str(), r.ok ? "" : "  FAILED: ", r.ok ? "" : r.problem.c_str());
   }
   std::fflush(stdout);
 }
@@ -788,6 +791,7 @@ Json toJson(const RunResult& r) {
   j["duplicates"] = r.duplicates;
   j["unknown_stamps"] = r.unknown;
   j["late_writes"] = r.late_writes;
+  j["scans_node_behind"] = r.behind;
   j["stream_s"] = r.stream_s;
   j["grid_bytes"] = r.grid_bytes;
   j["mean_detections_per_scan"] = r.mean_detections;
