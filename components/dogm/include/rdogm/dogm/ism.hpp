@@ -37,10 +37,31 @@ class RadarFovIsm {
   std::vector<std::uint8_t> covered_;
   std::vector<int> left_, right_;
   std::vector<float> half_range_, half_az_;  // per detection footprint
-  // per-cell results of the detection side, valid where stamp_ == scan_id_
-  std::vector<std::uint32_t> stamp_;
-  std::vector<float> near_d_, occ_d_;
-  std::vector<std::int32_t> near_det_, occ_det_;
+  // Per-cell results of the detection side, one record per cell (valid where stamp == scan_id_).
+  struct CellHits {
+    std::uint32_t stamp = 0;
+    std::int32_t near_det = -1;  ///< nearest detection within the gate (eq. 5)
+    std::int32_t occ_det = -1;   ///< nearest detection whose footprint contains the cell
+    float near_d = 0.0f, occ_d = 0.0f;
+  };
+  std::vector<CellHits> hits_;
+  /// Squared distance of near_det per cell; +inf outside compute() (reset after each scan).
+  std::vector<double> near_d2_;
+  void nearRow(std::size_t row0, int cl, int cr, double xd, double h, double near2,
+               std::int32_t det);
+  std::vector<double> xc_;               ///< cell-centre x of every column
+  std::vector<double> edge_x_, edge_y_;  ///< unit vectors of the sector boundaries (sensor frame)
+  // Column spans (row, first col, last col) of the cells that may be measured: those the
+  // detection side touched and those that may be free; sorted by row into *_rows_ / *_start_.
+  struct Span {
+    int row, lo, hi;
+  };
+  static void byRow(std::vector<Span>& spans, std::vector<Span>& by_row, std::vector<int>& start,
+                    int rows);
+  static void sortSpans(Span* sp, int n);
+  static void addSpan(std::vector<Span>& spans, std::vector<int>& last, int row, int lo, int hi);
+  std::vector<Span> det_spans_, det_rows_, free_spans_, free_rows_;
+  std::vector<int> det_start_, free_start_, det_last_, free_last_;
   std::uint32_t scan_id_ = 0;
   std::vector<float> lo_table_, hi_table_;  // sparse tables of detection ranges per sector
 };
