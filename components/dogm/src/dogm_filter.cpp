@@ -205,11 +205,9 @@ void DogmFilter::predict(double dt_s, const EgoState& ego) {
     pd[cn] = 0.0f;  // carried by the particles now
   }
   // Constant-velocity motion (world frame).
-  for (std::size_t k = 0; k < n; ++k) {
-    moveParticle(dt_s, pp.position_noise_m_per_sqrt_s, pp.velocity_noise_mps_per_sqrt_s,
-                 pp.max_speed_mps, rng_, particles_.x_m[k], particles_.y_m[k], particles_.vx_mps[k],
-                 particles_.vy_mps[k]);
-  }
+  moveParticles(dt_s, pp.position_noise_m_per_sqrt_s, pp.velocity_noise_mps_per_sqrt_s,
+                pp.max_speed_mps, rng_, n, particles_.x_m.data(), particles_.y_m.data(),
+                particles_.vx_mps.data(), particles_.vy_mps.data());
   // Particles leaving the grid are dropped.
   for (std::size_t k = 0; k < n; ++k) {
     particles_.cell[k] = geom_.cellIndex(particles_.x_m[k], particles_.y_m[k]);

@@ -45,10 +45,10 @@ State4 OccupancyPrediction::apply(const Matrix4& m, const State4& x) {
   return y;
 }
 
-void moveParticle(double dt_s, double pos_noise, double vel_noise, double max_speed, Rng& rng,
-                  double& x, double& y, float& vx, float& vy) {
-  if (!(dt_s > 0.0)) return;
-  const double sq = std::sqrt(dt_s);
+namespace {
+// One particle over dt_s (sq = sqrt(dt_s)).
+inline void moveOne(double dt_s, double sq, double pos_noise, double vel_noise, double max_speed,
+                    Rng& rng, double& x, double& y, float& vx, float& vy) {
   x += vx * dt_s + pos_noise * sq * rng.approxNormal();
   y += vy * dt_s + pos_noise * sq * rng.approxNormal();
   double nvx = vx + vel_noise * sq * rng.approxNormal();
@@ -60,6 +60,24 @@ void moveParticle(double dt_s, double pos_noise, double vel_noise, double max_sp
   }
   vx = static_cast<float>(nvx);
   vy = static_cast<float>(nvy);
+}
+}  // namespace
+
+void moveParticle(double dt_s, double pos_noise, double vel_noise, double max_speed, Rng& rng,
+                  double& x, double& y, float& vx, float& vy) {
+  if (!(dt_s > 0.0)) return;
+  moveOne(dt_s, std::sqrt(dt_s), pos_noise, vel_noise, max_speed, rng, x, y, vx, vy);
+}
+
+void moveParticles(double dt_s, double pos_noise, double vel_noise, double max_speed, Rng& rng,
+                   std::size_t n, double* x, double* y, float* vx, float* vy) {
+  if (!(dt_s > 0.0)) return;
+  const double sq = std::sqrt(dt_s);
+  Rng r = rng;  // local copy: the generator state stays in registers
+  for (std::size_t k = 0; k < n; ++k) {
+    moveOne(dt_s, sq, pos_noise, vel_noise, max_speed, r, x[k], y[k], vx[k], vy[k]);
+  }
+  rng = r;
 }
 
 }  // namespace rdogm::dogm

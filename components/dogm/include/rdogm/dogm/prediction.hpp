@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 
 #include "rdogm/dogm/cell_state_model.hpp"
 #include "rdogm/dogm/params.hpp"
@@ -39,5 +40,9 @@ class OccupancyPrediction {
 /// speed stays bounded by max_speed_mps.
 void moveParticle(double dt_s, double pos_noise_m_per_sqrt_s, double vel_noise_mps_per_sqrt_s,
                   double max_speed_mps, Rng& rng, double& x, double& y, float& vx, float& vy);
+/// moveParticle() for particles [0, n) of the arrays, in order (the same random numbers).
+void moveParticles(double dt_s, double pos_noise_m_per_sqrt_s, double vel_noise_mps_per_sqrt_s,
+                   double max_speed_mps, Rng& rng, std::size_t n, double* x, double* y, float* vx,
+                   float* vy);
 
 }  // namespace rdogm::dogm

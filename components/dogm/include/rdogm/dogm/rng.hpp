@@ -33,8 +33,12 @@ class Rng {
   double approxNormal() {
     const std::uint64_t r = next();
     constexpr double k = 1.0 / 65536.0;
-    const double s = static_cast<double>(r & 0xffff) + static_cast<double>((r >> 16) & 0xffff) +
-                     static_cast<double>((r >> 32) & 0xffff) + static_cast<double>(r >> 48);
+    // The four 16-bit fields summed as integers (two per 32-bit half, exact) and converted once:
+    // the same value as the sum of the four converted fields.
+    constexpr std::uint64_t kLanes = 0x0000ffff0000ffffULL;
+    const std::uint64_t pair = (r & kLanes) + ((r >> 16) & kLanes);
+    const double s = static_cast<double>(static_cast<std::uint32_t>(pair) +
+                                         static_cast<std::uint32_t>(pair >> 32));
     return (s * k - 2.0) * 1.7320508075688772;
   }
   /// Standard normal (Marsaglia polar method).
