@@ -386,6 +386,43 @@ TEST(ParticleSet, SystematicResamplingKeepsCellMassAndPrefersHeavyParticles) {
   EXPECT_EQ(heavy, 4);  // 0.97 of the weight: every systematic pick lands on it
 }
 
+// sortAndResample() must give exactly sortByCell() + resamplePerCell(), whether the particles added
+// since the last sort come in ascending cell order (merged path) or not (general path).
+TEST(ParticleSet, SortAndResampleEqualsSortThenResample) {
+  for (const bool ascending : {true, false}) {
+    Rng gen(11);
+    ParticleSet a;
+    a.resetIndex(64);
+    for (int i = 0; i < 400; ++i) {
+      a.push(gen.uniform(), gen.uniform(), static_cast<float>(gen.uniform()), 0.0f,
+             static_cast<float>(gen.uniform()), i, static_cast<std::int32_t>(gen.uniform() * 64));
+    }
+    a.sortByCell();
+    a.weight[3] = 0.0f;  // weights may change after the sort
+    // births: ascending cells (as the Radar-FOV ISM gives them) or scattered
+    for (int i = 0; i < 120; ++i) {
+      const int c = ascending ? i / 2 : (i * 37) % 64;
+      a.push(-1.0 - i, 0.0, 1.0f, 2.0f, 0.01f * (i % 7), 1000 + i, c);
+    }
+    ParticleSet b = a;
+    float mass[64];
+    for (int c = 0; c < 64; ++c) mass[c] = c % 5 == 0 ? 0.01f : 0.1f + 0.01f * c;
+    Rng ra(3), rb(3);
+    a.sortAndResample(mass, 6, 0.05, ra);
+    b.sortByCell();
+    b.resamplePerCell(mass, 6, 0.05, rb);
+    ASSERT_GT(a.size(), 0u);
+    EXPECT_EQ(a.x_m, b.x_m);
+    EXPECT_EQ(a.y_m, b.y_m);
+    EXPECT_EQ(a.vx_mps, b.vx_mps);
+    EXPECT_EQ(a.weight, b.weight);
+    EXPECT_EQ(a.birth_us, b.birth_us);
+    EXPECT_EQ(a.cell, b.cell);
+    EXPECT_EQ(a.occupiedCells(), b.occupiedCells());
+    EXPECT_EQ(ra.next(), rb.next());  // the same random numbers were used
+  }
+}
+
 // ---------------------------------------------------------------- ISMs
 
 struct IsmFixture : ::testing::Test {

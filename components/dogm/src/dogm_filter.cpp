@@ -480,8 +480,7 @@ UpdateResult DogmFilter::update(const RadarScanData& scan) {
   updateParticleWeights(pose, scan.sensor.range_rate_std_mps);
   birthParticles(pose, t, r);
   for (const std::int32_t c : converted_) converted_flag_[c] = 0;
-  particles_.sortByCell();
-  particles_.resamplePerCell(cells_.p_dynamic.data(), p_.particles.max_per_cell,
+  particles_.sortAndResample(cells_.p_dynamic.data(), p_.particles.max_per_cell,
                              p_.particles.min_cell_dynamic, rng_);
 
   r.time.particles_ms = msSince(t_step);

@@ -14,6 +14,7 @@ void ParticleSet::clear() {
   birth_us.clear();
   cell.clear();
   clearCounts();
+  sorted_n_ = 0;
 }
 
 void ParticleSet::clearCounts() {
@@ -52,6 +53,7 @@ void ParticleSet::resetIndex(int num_cells) {
   start_.assign(static_cast<std::size_t>(num_cells), 0u);
   count_.assign(static_cast<std::size_t>(num_cells), 0u);
   occupied_.clear();
+  sorted_n_ = 0;
 }
 
 void ParticleSet::swapBuffers() {
@@ -78,6 +80,7 @@ void ParticleSet::rebuildIndex() {
     count_[c] = static_cast<std::uint32_t>(e - i);
     i = e;
   }
+  sorted_n_ = n;
 }
 
 void ParticleSet::sortByCell() {
@@ -120,6 +123,7 @@ void ParticleSet::sortByCell() {
   }
   for (const std::int32_t c : occupied_) start_[c] -= count_[c];
   swapBuffers();
+  sorted_n_ = size();
 }
 
 bool ParticleSet::cellMeanVelocity(int c, double& vx, double& vy) const {
@@ -150,51 +154,127 @@ double ParticleSet::cellWeight(int c) const {
   return s;
 }
 
+// Destination of resampling: the back buffers, written through raw pointers.
+struct ParticleSet::BackOut {
+  double *x, *y;
+  float *vx, *vy, *w;
+  std::int64_t* birth;
+  std::int32_t* cell;
+  std::size_t n = 0;
+};
+
+// Systematic resampling of one cell whose particles are the positions [0, na + nb): the na
+// particles from a0 on, then the nb from b0 on (cnt = na + nb). The kept ones are appended to out.
+inline void ParticleSet::resampleCell(const ParticleSet& ps, std::int32_t c, std::size_t a0,
+                                      std::size_t na, std::size_t b0, std::size_t nb, double mass,
+                                      int max_per_cell, double min_mass, Rng& rng, BackOut& out) {
+  if (!(mass >= min_mass && mass > 0.0)) return;
+  const std::size_t cnt = na + nb;
+  const auto at = [&](std::size_t p) { return p < na ? a0 + p : b0 + (p - na); };
+  const float* weight = ps.weight.data();
+  const std::size_t n_out = std::min<std::size_t>(cnt, static_cast<std::size_t>(max_per_cell));
+  double total = 0.0;
+  for (std::size_t k = 0; k < na; ++k) total += std::max(0.0f, weight[a0 + k]);
+  for (std::size_t k = 0; k < nb; ++k) total += std::max(0.0f, weight[b0 + k]);
+  const bool uniform = !(total > 0.0) || !std::isfinite(total);
+  if (uniform) total = static_cast<double>(cnt);
+  const double step = total / static_cast<double>(n_out);
+  double target = rng.uniform() * step;  // systematic: one random offset per cell
+  double cum = uniform ? 1.0 : std::max(0.0f, weight[at(0)]);
+  std::size_t j = 0;
+  const float w_out = static_cast<float>(mass / static_cast<double>(n_out));
+  for (std::size_t k = 0; k < n_out; ++k) {
+    while (cum < target && j + 1 < cnt) {
+      ++j;
+      cum += uniform ? 1.0 : std::max(0.0f, weight[at(j)]);
+    }
+    const std::size_t src = at(j), o = out.n++;
+    out.x[o] = ps.x_m[src];
+    out.y[o] = ps.y_m[src];
+    out.vx[o] = ps.vx_mps[src];
+    out.vy[o] = ps.vy_mps[src];
+    out.w[o] = w_out;
+    out.birth[o] = ps.birth_us[src];
+    out.cell[o] = c;
+    target += step;
+  }
+}
+
 void ParticleSet::resamplePerCell(const float* target_mass, int max_per_cell, double min_mass,
                                   Rng& rng) {
   const std::size_t n = size();
-  bx_.clear();
-  by_.clear();
-  bvx_.clear();
-  bvy_.clear();
-  bw_.clear();
-  bbirth_.clear();
-  bcell_.clear();
+  BackOut out = backBuffers(n);
   std::size_t i = 0;
   while (i < n) {
     const std::int32_t c = cell[i];
     std::size_t e = i + 1;
     while (e < n && cell[e] == c) ++e;
-    const std::size_t cnt = e - i;
-    const double mass = target_mass[c];
-    if (mass >= min_mass && mass > 0.0) {
-      const std::size_t n_out = std::min<std::size_t>(cnt, static_cast<std::size_t>(max_per_cell));
-      double total = 0.0;
-      for (std::size_t k = i; k < e; ++k) total += std::max(0.0f, weight[k]);
-      const bool uniform = !(total > 0.0) || !std::isfinite(total);
-      if (uniform) total = static_cast<double>(cnt);
-      const double step = total / static_cast<double>(n_out);
-      double target = rng.uniform() * step;  // systematic: one random offset per cell
-      double cum = uniform ? 1.0 : std::max(0.0f, weight[i]);
-      std::size_t j = i;
-      const float w_out = static_cast<float>(mass / static_cast<double>(n_out));
-      for (std::size_t k = 0; k < n_out; ++k) {
-        while (cum < target && j + 1 < e) {
-          ++j;
-          cum += uniform ? 1.0 : std::max(0.0f, weight[j]);
-        }
-        bx_.push_back(x_m[j]);
-        by_.push_back(y_m[j]);
-        bvx_.push_back(vx_mps[j]);
-        bvy_.push_back(vy_mps[j]);
-        bw_.push_back(w_out);
-        bbirth_.push_back(birth_us[j]);
-        bcell_.push_back(c);
-        target += step;
-      }
-    }
+    resampleCell(*this, c, i, e - i, e, 0, target_mass[c], max_per_cell, min_mass, rng, out);
     i = e;
   }
+  finishBackBuffers(out.n);
+}
+
+void ParticleSet::sortAndResample(const float* target_mass, int max_per_cell, double min_mass,
+                                  Rng& rng) {
+  // The particles since the last sort (births) must be appended in ascending cell order; else
+  // the general path.
+  const std::size_t n = size(), n0 = sorted_n_;
+  const std::size_t nc = count_.size();
+  bool merge = n0 <= n;
+  for (std::size_t k = n0; merge && k < n; ++k) {
+    const std::int32_t c = cell[k];
+    merge = c >= 0 && static_cast<std::size_t>(c) < nc && (k == n0 || cell[k - 1] <= c);
+  }
+  if (!merge) {
+    sortByCell();
+    resamplePerCell(target_mass, max_per_cell, min_mass, rng);
+    return;
+  }
+  // Cells in ascending order over both parts; a cell's particles: its sorted ones, then its new
+  // ones - the order of the stable counting sort.
+  BackOut out = backBuffers(n);
+  std::size_t ia = 0, ib = n0;
+  const std::size_t na_cells = occupied_.size();
+  while (ia < na_cells || ib < n) {
+    const std::int32_t ca = ia < na_cells ? occupied_[ia] : -1;
+    const std::int32_t cb = ib < n ? cell[ib] : -1;
+    const std::int32_t c = ca < 0 ? cb : (cb < 0 ? ca : std::min(ca, cb));
+    std::size_t a0 = 0, na = 0;
+    if (c == ca) {
+      a0 = start_[c];
+      na = count_[c];
+      ++ia;
+    }
+    const std::size_t b0 = ib;
+    while (ib < n && cell[ib] == c) ++ib;
+    resampleCell(*this, c, a0, na, b0, ib - b0, target_mass[c], max_per_cell, min_mass, rng, out);
+  }
+  finishBackBuffers(out.n);
+}
+
+ParticleSet::BackOut ParticleSet::backBuffers(std::size_t n) {
+  // Sized to the upper bound n, shrunk to the count kept by finishBackBuffers().
+  for (auto* v : {&bx_, &by_}) v->resize(n);
+  for (auto* v : {&bvx_, &bvy_, &bw_}) v->resize(n);
+  bbirth_.resize(n);
+  bcell_.resize(n);
+  BackOut o;
+  o.x = bx_.data();
+  o.y = by_.data();
+  o.vx = bvx_.data();
+  o.vy = bvy_.data();
+  o.w = bw_.data();
+  o.birth = bbirth_.data();
+  o.cell = bcell_.data();
+  return o;
+}
+
+void ParticleSet::finishBackBuffers(std::size_t kept) {
+  for (auto* v : {&bx_, &by_}) v->resize(kept);
+  for (auto* v : {&bvx_, &bvy_, &bw_}) v->resize(kept);
+  bbirth_.resize(kept);
+  bcell_.resize(kept);
   swapBuffers();
   rebuildIndex();
 }

@@ -45,11 +45,22 @@ class ParticleSet {
   /// min(count, max_per_cell) particles, each with weight target_mass[c] / kept; cells whose
   /// target mass is below min_mass lose all. The cell's dynamic mass is kept exactly.
   void resamplePerCell(const float* target_mass, int max_per_cell, double min_mass, Rng& rng);
+  /// sortByCell() then resamplePerCell(), the same result. When the only change since the last
+  /// sort or resampling is particles appended in ascending cell order (and weights), the sort is
+  /// a merge folded into the resampling (no extra pass over the particles).
+  void sortAndResample(const float* target_mass, int max_per_cell, double min_mass, Rng& rng);
 
  private:
+  struct BackOut;  // the back buffers as raw pointers (particle_set.cpp)
+  static void resampleCell(const ParticleSet& ps, std::int32_t c, std::size_t a0, std::size_t na,
+                           std::size_t b0, std::size_t nb, double mass, int max_per_cell,
+                           double min_mass, Rng& rng, BackOut& out);
+  BackOut backBuffers(std::size_t n);
+  void finishBackBuffers(std::size_t kept);
   void rebuildIndex();
   void swapBuffers();
   void clearCounts();
+  std::size_t sorted_n_ = 0;  ///< [0, sorted_n_) is grouped by cell and indexed
   // Sparse index: start_/count_ are dense but only the entries of occupied_ are ever non-zero, so
   // sorting costs O(particles + occupied cells log occupied cells), not O(grid cells).
   std::vector<std::uint32_t> start_, count_;
