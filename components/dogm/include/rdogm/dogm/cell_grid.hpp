@@ -12,10 +12,12 @@ namespace rdogm::dogm {
 /// Index of each state in the four-vectors used throughout the core (eq. 13 order).
 enum StateIndex : int { kU = 0, kF = 1, kS = 2, kD = 3 };
 
-/// argmax of a four-vector (ties: lower index).
-inline int argmax4(double u, double f, double s, double d) {
+/// argmax of a four-vector (ties: lower index). For floats the comparisons are those of the values
+/// converted to double (exact), without the conversions.
+template <typename T>
+inline int argmax4(T u, T f, T s, T d) {
   int best = kU;
-  double v = u;
+  T v = u;
   if (f > v) {
     best = kF;
     v = f;
