@@ -64,12 +64,22 @@ void CellGrid::shift(int dcol, int drow) {
 }
 
 namespace {
+// The dense passes also get an AVX2 version where the compiler supports function multi-versioning
+// (chosen at load time by the CPU). Same IEEE operations in the same order (no FMA), so the same
+// values.
+#if defined(__GNUC__) && defined(__x86_64__) && defined(__ELF__) && !defined(__clang__)
+#define RDOGM_DENSE_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define RDOGM_DENSE_CLONES
+#endif
+
 // Eq. 17 for cells without velocity information over one row; restrict parameters so the loop is
 // vectorised without run-time alias checks.
-void decayRow(const float* __restrict su, const float* __restrict sf, const float* __restrict ss,
-              const float* __restrict sd, float* __restrict du, float* __restrict df,
-              float* __restrict ds, float* __restrict dd, std::size_t n, float uf, float us,
-              float ud) {
+RDOGM_DENSE_CLONES void decayRow(const float* __restrict su, const float* __restrict sf,
+                                 const float* __restrict ss, const float* __restrict sd,
+                                 float* __restrict du, float* __restrict df, float* __restrict ds,
+                                 float* __restrict dd, std::size_t n, float uf, float us,
+                                 float ud) {
   const float kf = 1.0f - uf, ks = 1.0f - us, kd = 1.0f - ud;
   for (std::size_t c = 0; c < n; ++c) {
     const float f = sf[c], s = ss[c], d = sd[c];
@@ -81,12 +91,10 @@ void decayRow(const float* __restrict su, const float* __restrict sf, const floa
 }
 }  // namespace
 
-void CellGrid::decay(float uf, float us, float ud) {
-  const std::size_t n = p_unknown.size();
-  float* __restrict pu = p_unknown.data();
-  float* __restrict pf = p_free.data();
-  float* __restrict ps = p_static.data();
-  float* __restrict pd = p_dynamic.data();
+namespace {
+RDOGM_DENSE_CLONES void decayInPlace(float* __restrict pu, float* __restrict pf,
+                                     float* __restrict ps, float* __restrict pd, std::size_t n,
+                                     float uf, float us, float ud) {
   const float kf = 1.0f - uf, ks = 1.0f - us, kd = 1.0f - ud;
   for (std::size_t c = 0; c < n; ++c) {  // branch-free, vectorised
     const float f = pf[c], s = ps[c], d = pd[c];
@@ -95,6 +103,12 @@ void CellGrid::decay(float uf, float us, float ud) {
     ps[c] = ks * s;
     pd[c] = kd * d;
   }
+}
+}  // namespace
+
+void CellGrid::decay(float uf, float us, float ud) {
+  decayInPlace(p_unknown.data(), p_free.data(), p_static.data(), p_dynamic.data(), p_unknown.size(),
+               uf, us, ud);
 }
 
 void CellGrid::decayAndShift(float uf, float us, float ud, int dcol, int drow) {
