@@ -11,7 +11,9 @@ add_library(rdogm_dogm_core
   src/dogm_filter.cpp)
 target_include_directories(rdogm_dogm_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rdogm_dogm_core PUBLIC rdogm_common Eigen3::Eigen PRIVATE yaml-cpp)
-target_compile_options(rdogm_dogm_core PRIVATE ${RDOGM_WARNINGS} -fno-math-errno)
+# -ffp-contract=off: no fused multiply-add, so every build and CPU (src/clones.hpp) computes the
+# same values.
+target_compile_options(rdogm_dogm_core PRIVATE ${RDOGM_WARNINGS} -fno-math-errno -ffp-contract=off)
 target_compile_features(rdogm_dogm_core PUBLIC cxx_std_17)
 
 # dogm_bench (issue 9): Google Benchmark, never run by ctest.

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstring>
 
+#include "clones.hpp"
+
 namespace rdogm::dogm {
 
 void CellGrid::resize(int width, int height) {
@@ -64,22 +66,12 @@ void CellGrid::shift(int dcol, int drow) {
 }
 
 namespace {
-// The dense passes also get an AVX2 version where the compiler supports function multi-versioning
-// (chosen at load time by the CPU). Same IEEE operations in the same order (no FMA), so the same
-// values.
-#if defined(__GNUC__) && defined(__x86_64__) && defined(__ELF__) && !defined(__clang__)
-#define RDOGM_DENSE_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define RDOGM_DENSE_CLONES
-#endif
-
 // Eq. 17 for cells without velocity information over one row; restrict parameters so the loop is
 // vectorised without run-time alias checks.
-RDOGM_DENSE_CLONES void decayRow(const float* __restrict su, const float* __restrict sf,
-                                 const float* __restrict ss, const float* __restrict sd,
-                                 float* __restrict du, float* __restrict df, float* __restrict ds,
-                                 float* __restrict dd, std::size_t n, float uf, float us,
-                                 float ud) {
+RDOGM_CLONES void decayRow(const float* __restrict su, const float* __restrict sf,
+                           const float* __restrict ss, const float* __restrict sd,
+                           float* __restrict du, float* __restrict df, float* __restrict ds,
+                           float* __restrict dd, std::size_t n, float uf, float us, float ud) {
   const float kf = 1.0f - uf, ks = 1.0f - us, kd = 1.0f - ud;
   for (std::size_t c = 0; c < n; ++c) {
     const float f = sf[c], s = ss[c], d = sd[c];
@@ -92,9 +84,8 @@ RDOGM_DENSE_CLONES void decayRow(const float* __restrict su, const float* __rest
 }  // namespace
 
 namespace {
-RDOGM_DENSE_CLONES void decayInPlace(float* __restrict pu, float* __restrict pf,
-                                     float* __restrict ps, float* __restrict pd, std::size_t n,
-                                     float uf, float us, float ud) {
+RDOGM_CLONES void decayInPlace(float* __restrict pu, float* __restrict pf, float* __restrict ps,
+                               float* __restrict pd, std::size_t n, float uf, float us, float ud) {
   const float kf = 1.0f - uf, ks = 1.0f - us, kd = 1.0f - ud;
   for (std::size_t c = 0; c < n; ++c) {  // branch-free, vectorised
     const float f = pf[c], s = ps[c], d = pd[c];

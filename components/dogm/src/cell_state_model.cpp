@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "clones.hpp"
 #include "rdogm/dogm/probability.hpp"
 
 namespace rdogm::dogm {
@@ -77,8 +78,10 @@ State4 CellStateModel::cellVector(MeasClass cls, double d_m, double p_moving,
 }
 
 // flatten: cellVector / blendRcs / toMass inlined into the cell loop (same arithmetic).
-[[gnu::flatten]] void CellStateModel::compute(MeasurementGrid& meas, const DetectionSet& dets,
-                                              const CellGrid& grid, double vr_std_mps) {
+RDOGM_CLONES [[gnu::flatten]] void CellStateModel::compute(MeasurementGrid& meas,
+                                                           const DetectionSet& dets,
+                                                           const CellGrid& grid,
+                                                           double vr_std_mps) {
   det_p_moving_.resize(dets.size());
   for (std::size_t i = 0; i < dets.size(); ++i) {
     det_p_moving_[i] = static_cast<float>(pMoving(dets.vr_mps[i], vr_std_mps));
@@ -143,8 +146,8 @@ State4 combine(const State4& p, const State4& m, double min_p, double conflict_t
   return o;
 }
 
-void updateGrid(const MeasurementGrid& meas, CellGrid& grid, double min_p,
-                double conflict_to_unknown) {
+RDOGM_CLONES void updateGrid(const MeasurementGrid& meas, CellGrid& grid, double min_p,
+                             double conflict_to_unknown) {
   const std::size_t n = meas.size();
   for (std::size_t k = 0; k < n; ++k) {
     const int c = meas.cell[k];
