@@ -22,8 +22,12 @@ struct Point {
 /// Deterministic scene: static structure along a road and moving targets, all in the world frame.
 class Scene {
  public:
+  /// Above 1000 detections per cycle the surfaces are sampled proportionally denser, so that the
+  /// scans can hold that many visible points (up to 1000: the same scene).
   Scene(int num_targets, int detections_per_cycle)
-      : num_targets_(num_targets), dets_per_scan_(std::max(1, detections_per_cycle / 5)) {
+      : num_targets_(num_targets),
+        dets_per_scan_(std::max(1, detections_per_cycle / 5)),
+        step_scale_(1.0 / std::max(1.0, detections_per_cycle / 1000.0)) {
     // Five radars: front long range and four corners (the paper's vehicle).
     const double deg = kPiD / 180.0;
     mounts_[0] = mount(1, 3.6, 0.0, 0.0, 45.0 * deg, 100.0);
@@ -101,8 +105,9 @@ class Scene {
     return m;
   }
 
-  static void segment(std::vector<Point>& out, double x0, double y0, double x1, double y1,
-                      double step, double vx, double vy, double rcs) {
+  void segment(std::vector<Point>& out, double x0, double y0, double x1, double y1, double step,
+               double vx, double vy, double rcs) const {
+    step *= step_scale_;
     const double len = std::hypot(x1 - x0, y1 - y0);
     const int n = std::max(1, static_cast<int>(len / step));
     for (int i = 0; i <= n; ++i) {
@@ -162,6 +167,7 @@ class Scene {
 
   int num_targets_;
   int dets_per_scan_;
+  double step_scale_;  ///< sampling step of the surfaces relative to the base scene
   SensorMount mounts_[5];
 };
 

@@ -20,16 +20,19 @@ using bench::Scene;
 constexpr int kPaperTargets = 2;   // steady state about 10k particles
 constexpr int kLargeTargets = 10;  // about 100k particles
 
-DogmParams paramsFor(double size_m) {
+/// The config as is, with another grid size and (when > 0) another particle cap.
+DogmParams paramsFor(double size_m, std::uint32_t max_particles = 0) {
   DogmParams p = DogmParams::fromYamlFile(RDOGM_BENCH_CONFIG);
   p.grid.size_m = size_m;
+  if (max_particles > 0) p.particles.max_particles = max_particles;
   return p;
 }
 
 /// Warm state; the scans to come are generated outside the timed region.
 struct Fixture {
-  Fixture(double size_m, int targets, int dets_per_cycle, int warm_cycles = 40)
-      : scene(targets, dets_per_cycle), filter(paramsFor(size_m), 7) {
+  Fixture(double size_m, int targets, int dets_per_cycle, int warm_cycles = 40,
+          std::uint32_t max_particles = 0)
+      : scene(targets, dets_per_cycle), filter(paramsFor(size_m, max_particles), 7) {
     const long warm = 5L * warm_cycles;
     for (long k = 0; k < warm; ++k) filter.update(scene.scan(k));
     next = warm;
@@ -50,10 +53,13 @@ void reportState(benchmark::State& st, const Fixture& f, double dets) {
   st.counters["cells"] = static_cast<double>(f.filter.geometry().numCells());
 }
 
-// One full cycle = five scans (one per radar).
-void runCycle(benchmark::State& st, double size_m, int targets, int dets_per_cycle) {
-  Fixture f(size_m, targets, dets_per_cycle);
-  double dets = 0.0, n = 0.0;
+// One full cycle = five scans (one per radar). With `groups`, the filter's own step times per
+// cycle (ms, wall, summed over the five scans) and the measured cells become counters.
+void runCycle(benchmark::State& st, double size_m, int targets, int dets_per_cycle,
+              std::uint32_t max_particles = 0, bool groups = false) {
+  Fixture f(size_m, targets, dets_per_cycle, 40, max_particles);
+  double dets = 0.0, n = 0.0, meas = 0.0;
+  StepTimes t;
   for (auto _ : st) {
     st.PauseTiming();
     f.prepareCycle();
@@ -61,11 +67,24 @@ void runCycle(benchmark::State& st, double size_m, int targets, int dets_per_cyc
     for (int s = 0; s < 5; ++s) {
       const UpdateResult r = f.filter.update(f.cycle[s]);
       dets += static_cast<double>(r.detections_used);
+      meas += static_cast<double>(r.measured_cells);
+      t.predict_ms += r.time.predict_ms;
+      t.ism_ms += r.time.ism_ms;
+      t.state_ms += r.time.state_ms;
+      t.particles_ms += r.time.particles_ms;
       benchmark::DoNotOptimize(r.num_particles);
     }
     n += 1.0;
   }
-  reportState(st, f, n > 0 ? dets / n : 0.0);
+  n = std::max(n, 1.0);
+  reportState(st, f, dets / n);
+  if (groups) {
+    st.counters["meas_cells"] = meas / n;
+    st.counters["predict_ms"] = t.predict_ms / n;
+    st.counters["ism_ms"] = t.ism_ms / n;
+    st.counters["state_ms"] = t.state_ms / n;
+    st.counters["particles_ms"] = t.particles_ms / n;
+  }
 }
 
 void BM_Cycle_Paper(benchmark::State& st) { runCycle(st, 100.0, kPaperTargets, 1000); }
@@ -232,10 +251,12 @@ void BM_Step_Snapshot(benchmark::State& st) {
   }
 }
 
-// ---- sweep: grid side (m at 0.2 m), detections per cycle, moving targets (drive particles) ----
-void BM_Sweep(benchmark::State& st) {
-  runCycle(st, static_cast<double>(st.range(0)), static_cast<int>(st.range(2)),
-           static_cast<int>(st.range(1)));
+// ---- scaling (issue 9): grid side (m at 0.2 m), detections per cycle, particles ----
+// Ten moving targets would feed about 130k particles; the particle cap (particles.max_particles,
+// births beyond it refused) sets the count. Counters: the filter's step times per cycle.
+void BM_Scale(benchmark::State& st) {
+  runCycle(st, static_cast<double>(st.range(0)), 10, static_cast<int>(st.range(1)),
+           static_cast<std::uint32_t>(st.range(2)), true);
 }
 
 }  // namespace
@@ -259,15 +280,18 @@ BENCHMARK(BM_Step_GridUpdate)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Step_Dynablox)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Step_Resample)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Step_Snapshot)->Unit(benchmark::kMillisecond);
-// {grid side m, detections per cycle, moving targets}
-BENCHMARK(BM_Sweep)
-    ->Args({50, 1000, 2})
-    ->Args({100, 1000, 2})
-    ->Args({200, 1000, 2})
-    ->Args({100, 100, 2})
-    ->Args({100, 10000, 2})
-    ->Args({100, 1000, 1})
-    ->Args({100, 1000, 10})
+// {grid side m, detections per cycle, particle cap}: one axis at a time around 500^2 / 1000 / 10k,
+// and the largest combination.
+BENCHMARK(BM_Scale)
+    ->ArgNames({"grid_m", "dets", "particles"})
+    ->Args({50, 1000, 10000})
+    ->Args({100, 1000, 10000})
+    ->Args({200, 1000, 10000})
+    ->Args({100, 100, 10000})
+    ->Args({100, 10000, 10000})
+    ->Args({100, 1000, 1000})
+    ->Args({100, 1000, 100000})
+    ->Args({200, 10000, 100000})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace rdogm::dogm
