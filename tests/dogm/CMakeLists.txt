@@ -2,6 +2,7 @@
 rdogm_add_gtest(test_dogm_units SOURCES test_dogm_units.cpp LIBS rdogm_dogm_core yaml-cpp)
 rdogm_add_gtest(test_dogm_filter SOURCES test_dogm_filter.cpp LIBS rdogm_dogm_core)
 rdogm_add_gtest(test_dogm_alloc SOURCES test_dogm_alloc.cpp LIBS rdogm_dogm_core)
+target_include_directories(test_dogm_alloc PRIVATE ${PROJECT_SOURCE_DIR}/components/dogm/bench)
 
 # dogm_state_hash: hash of the filter state over deterministic input (the dogm_bench scene or a
 # dataset); a tool, not a test: speed work must leave its output unchanged (docs/performance.md).

@@ -1,12 +1,22 @@
-// A steady-state DOGM cycle does not touch the heap: global operator new is replaced by a counting
-// one, the filter is warmed up on a multi-radar sequence, reset, and the same sequence replayed.
+// A steady-state DOGM cycle does not touch the heap (issue 9): global operator new is replaced by a
+// counting one, the filter is warmed up on a multi-radar sequence, reset, and the same sequence
+// replayed - in both modes (radar-centric with the Radar-FOV ISM, HSBOF-RS with ray casting), on
+// a three-radar sequence and on the dogm_bench scene.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <new>
+#include <string>
+#include <vector>
 
+#include "bench_scene.hpp"
 #include "rdogm/dogm/dogm_filter.hpp"
 #include "synthetic_radar.hpp"
+
+// The replacements pair operator new with malloc and operator delete with free by design.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
 
 namespace {
 long g_allocs = 0;
@@ -59,9 +69,10 @@ TEST(DogmAllocation, CounterSeesAllocations) {
   delete v;
 }
 
-TEST(DogmAllocation, SteadyStateCycleDoesNotAllocate) {
-  const auto seq = sequence();
-  DogmFilter f(DogmParams::defaults(), 5);
+// Warm-up over the sequence (capacities grow), reset, replay: the replay is the same run, so it
+// needs no new capacity and must not touch the heap at all, snapshots included.
+void expectNoAllocationOnReplay(const DogmParams& params, const std::vector<RadarScanData>& seq) {
+  DogmFilter f(params, 5);
   GridSnapshot snap;
   for (const auto& s : seq) {
     f.update(s);
@@ -80,8 +91,39 @@ TEST(DogmAllocation, SteadyStateCycleDoesNotAllocate) {
   EXPECT_EQ(g_allocs, 0) << "heap allocations in " << seq.size() << " warm updates";
   EXPECT_EQ(ok, seq.size());
   EXPECT_EQ(f.numParticles(), particles_first);  // the replay is the same run
-  EXPECT_GT(f.numParticles(), 0u);
 }
+
+class DogmAllocationMode : public ::testing::TestWithParam<Mode> {
+ protected:
+  DogmParams params() const {
+    DogmParams p = DogmParams::defaults();
+    p.applyMode(GetParam());
+    return p;
+  }
+};
+
+TEST_P(DogmAllocationMode, SteadyStateCycleDoesNotAllocate) {
+  DogmFilter probe(params(), 5);
+  for (const auto& s : sequence()) probe.update(s);
+  EXPECT_GT(probe.numParticles(), 0u);  // particles are part of what is checked
+  expectNoAllocationOnReplay(params(), sequence());
+}
+
+// The dogm_bench scene: five radars at staggered times, ego driving and turning, walls, moving
+// targets; 60 cycles of five scans, the paper's grid.
+TEST_P(DogmAllocationMode, BenchSceneCyclesDoNotAllocate) {
+  bench::Scene scene(2, 1000);
+  std::vector<RadarScanData> seq;
+  for (long k = 0; k < 5 * 60; ++k) seq.push_back(scene.scan(k));
+  expectNoAllocationOnReplay(params(), seq);
+}
+
+INSTANTIATE_TEST_SUITE_P(BothModes, DogmAllocationMode,
+                         ::testing::Values(Mode::kRadarCentric, Mode::kHsbofRs),
+                         [](const ::testing::TestParamInfo<Mode>& i) {
+                           return std::string(modeName(i.param)) == "hsbof_rs" ? "HsbofRs"
+                                                                               : "RadarCentric";
+                         });
 
 }  // namespace
 }  // namespace rdogm::dogm
