@@ -146,8 +146,8 @@ State4 combine(const State4& p, const State4& m, double min_p, double conflict_t
   return o;
 }
 
-RDOGM_CLONES void updateGrid(const MeasurementGrid& meas, CellGrid& grid, double min_p,
-                             double conflict_to_unknown) {
+RDOGM_CLONES [[gnu::flatten]] void updateGrid(const MeasurementGrid& meas, CellGrid& grid,
+                                              double min_p, double conflict_to_unknown) {
   const std::size_t n = meas.size();
   for (std::size_t k = 0; k < n; ++k) {
     const int c = meas.cell[k];
