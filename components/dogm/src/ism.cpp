@@ -10,6 +10,13 @@
 
 #include "rdogm/dogm/probability.hpp"
 
+// The per-cell lambdas of the sector pass are inlined into it (GCC does not on its own).
+#if defined(__GNUC__)
+#define RDOGM_INLINE __attribute__((always_inline))
+#else
+#define RDOGM_INLINE
+#endif
+
 namespace rdogm::dogm {
 
 namespace {
@@ -326,7 +333,7 @@ void RadarFovIsm::compute(const GridGeometry& geom, const SensorPose& pose,
   const double e2x = std::cos(pose.yaw_rad + fov), e2y = std::sin(pose.yaw_rad + fov);
   const double inv_bin = 1.0 / bin_w_;
   const float implicit_w = static_cast<float>(p_.implicit_free_weight);
-  const auto emit = [&](std::int32_t cell, double r, int b) {
+  const auto emit = [&](std::int32_t cell, double r, int b) RDOGM_INLINE {
     const CellHits& e = hits_[cell];
     const bool stamped = e.stamp == scan_id_;
     if (r < free_range_[b]) {
@@ -446,7 +453,7 @@ void RadarFovIsm::compute(const GridGeometry& geom, const SensorPose& pose,
   byRow(det_spans_, det_rows_, det_start_, geom.height);
   int b = nb / 2;  // sector of the previous cell (starting point of the walk)
   const double r_walk = res / bin_w_;
-  const auto run = [&](int row, double dy, int from, int to) {
+  const auto run = [&](int row, double dy, int from, int to) RDOGM_INLINE {
     const std::int32_t row0 = row * w;
     for (int col = from; col <= to; ++col) {
       const double dx = xc_[col] - pose.x_m;
