@@ -92,9 +92,26 @@ void ParticleSet::sortByCell() {
     if (count_[c]++ == 0) occupied_.push_back(c);
     ++kept;
   }
-  // Mostly sorted already (particles move little between updates).
+  // Mostly sorted already (particles move little between updates); else an LSD radix sort of
+  // the (distinct, non-negative) cell indices, 11 bits per pass.
   if (!std::is_sorted(occupied_.begin(), occupied_.end())) {
-    std::sort(occupied_.begin(), occupied_.end());
+    occ_scratch_.resize(occupied_.size());
+    std::uint32_t counts[2048];
+    for (int shift = 0; (static_cast<std::size_t>(1) << shift) < nc; shift += 11) {
+      std::fill(counts, counts + 2048, 0u);
+      for (const std::int32_t c : occupied_)
+        ++counts[(static_cast<std::uint32_t>(c) >> shift) & 2047u];
+      std::uint32_t sum = 0;
+      for (std::uint32_t& k : counts) {
+        const std::uint32_t v = k;
+        k = sum;
+        sum += v;
+      }
+      for (const std::int32_t c : occupied_) {
+        occ_scratch_[counts[(static_cast<std::uint32_t>(c) >> shift) & 2047u]++] = c;
+      }
+      occupied_.swap(occ_scratch_);
+    }
   }
   std::uint32_t off = 0;
   for (const std::int32_t c : occupied_) {

@@ -64,7 +64,7 @@ class ParticleSet {
   // Sparse index: start_/count_ are dense but only the entries of occupied_ are ever non-zero, so
   // sorting costs O(particles + occupied cells log occupied cells), not O(grid cells).
   std::vector<std::uint32_t> start_, count_;
-  std::vector<std::int32_t> occupied_;
+  std::vector<std::int32_t> occupied_, occ_scratch_;
   // back buffers for sorting / resampling
   std::vector<double> bx_, by_;
   std::vector<float> bvx_, bvy_, bw_;
