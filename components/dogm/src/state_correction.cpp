@@ -24,6 +24,7 @@ std::size_t StateCorrection::apply(MeasurementGrid& meas, const ParticleSet& par
   for (std::size_t k = 0; k < n; ++k) {
     if (meas.m_s[k] <= 0.0f && meas.m_d[k] <= 0.0f) continue;
     double vx = 0.0, vy = 0.0;
+    if (particles.cellCount(meas.cell[k]) == 0) continue;  // no velocity information (fast path)
     if (!particles.cellMeanVelocity(meas.cell[k], vx, vy)) continue;
     const double pm = pMoving(fastHypot(vx, vy));
     double s = meas.m_s[k], d = meas.m_d[k];
