@@ -205,11 +205,9 @@ void DogmFilter::predict(double dt_s, const EgoState& ego) {
     pd[cn] = 0.0f;  // carried by the particles now
   }
   // Constant-velocity motion (world frame).
-  for (std::size_t k = 0; k < n; ++k) {
-    moveParticle(dt_s, pp.position_noise_m_per_sqrt_s, pp.velocity_noise_mps_per_sqrt_s,
-                 pp.max_speed_mps, rng_, particles_.x_m[k], particles_.y_m[k], particles_.vx_mps[k],
-                 particles_.vy_mps[k]);
-  }
+  moveParticles(dt_s, pp.position_noise_m_per_sqrt_s, pp.velocity_noise_mps_per_sqrt_s,
+                pp.max_speed_mps, rng_, n, particles_.x_m.data(), particles_.y_m.data(),
+                particles_.vx_mps.data(), particles_.vy_mps.data());
   // Particles leaving the grid are dropped.
   for (std::size_t k = 0; k < n; ++k) {
     particles_.cell[k] = geom_.cellIndex(particles_.x_m[k], particles_.y_m[k]);
@@ -482,8 +480,7 @@ UpdateResult DogmFilter::update(const RadarScanData& scan) {
   updateParticleWeights(pose, scan.sensor.range_rate_std_mps);
   birthParticles(pose, t, r);
   for (const std::int32_t c : converted_) converted_flag_[c] = 0;
-  particles_.sortByCell();
-  particles_.resamplePerCell(cells_.p_dynamic.data(), p_.particles.max_per_cell,
+  particles_.sortAndResample(cells_.p_dynamic.data(), p_.particles.max_per_cell,
                              p_.particles.min_cell_dynamic, rng_);
 
   r.time.particles_ms = msSince(t_step);
