@@ -294,10 +294,9 @@ int main(int argc, char** argv) {
       markers_writer.write(markers_msg);
       const auto t_published = Clock::now();
       if (timing.enabled()) tm.objects_written = steadyNs(t_published);
-      period.publish_ms.push_back(
-          std::chrono::duration<double, std::milli>((t_extract_start - t_updated) +
-                                                    (t_published - t_extracted))
-              .count());
+      period.publish_ms.push_back(std::chrono::duration<double, std::milli>(
+                                      (t_extract_start - t_updated) + (t_published - t_extracted))
+                                      .count());
       ++period.grids;
       period.objects += objects.size();
     };
