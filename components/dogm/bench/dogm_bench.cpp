@@ -263,10 +263,14 @@ void BM_Scale(benchmark::State& st) {
 
 BENCHMARK(BM_Cycle_Paper)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Cycle_Large)->Unit(benchmark::kMillisecond);
-// Fixed work (same iterations every run) for instruction counts under callgrind.
+// Fixed work (the same cycles in every run): instruction counts under callgrind, before/after.
 BENCHMARK(BM_Cycle_Paper)
     ->Name("BM_Cycle_Paper_Fixed20")
     ->Iterations(20)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Cycle_Large)
+    ->Name("BM_Cycle_Large_Fixed10")
+    ->Iterations(10)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GridStateCopy_Paper)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Step_Prediction)->UseManualTime()->Unit(benchmark::kMillisecond);
