@@ -204,6 +204,13 @@ TEST(StateCorrection, CellWithoutParticlesIsLeftUnchanged) {
   EXPECT_NEAR(mg.m_d[1], 0.3, 1e-6);
 }
 
+void setCell(CellGrid& g, int c, float u, float f, float s, float d) {
+  g.p_unknown[c] = u;
+  g.p_free[c] = f;
+  g.p_static[c] = s;
+  g.p_dynamic[c] = d;
+}
+
 TEST(FalseStaticDetector, ConvertsAfterMoreThanTStaticCyclesOnlyAfterLongFree) {
   DynabloxParams p = DogmParams::defaults().dynablox;
   p.t_static_cycles = 4;
@@ -212,12 +219,7 @@ TEST(FalseStaticDetector, ConvertsAfterMoreThanTStaticCyclesOnlyAfterLongFree) {
   FalseStaticDetector fsd(p);
   CellGrid g;
   g.resize(2, 1);
-  auto set = [&](int c, float u, float f, float s, float d) {
-    g.p_unknown[c] = u;
-    g.p_free[c] = f;
-    g.p_static[c] = s;
-    g.p_dynamic[c] = d;
-  };
+  auto set = [&](int c, float u, float f, float s, float d) { setCell(g, c, u, f, s, d); };
   // Cell 0: 5 high-confidence free cycles, then static. Cell 1: static without free history.
   for (int i = 0; i < 5; ++i) {
     set(0, 0.05f, 0.95f, 0.0f, 0.0f);
@@ -531,12 +533,7 @@ TEST(FalseStaticDetector, RepositoryValuesIgnoreWallEdgeFlickerAndConvertAPedest
   FalseStaticDetector fsd(p);
   CellGrid g;
   g.resize(2, 1);
-  auto set = [&](int c, float u, float f, float s, float d) {
-    g.p_unknown[c] = u;
-    g.p_free[c] = f;
-    g.p_static[c] = s;
-    g.p_dynamic[c] = d;
-  };
+  auto set = [&](int c, float u, float f, float s, float d) { setCell(g, c, u, f, s, d); };
   int wall_conversions = 0;
   for (int period = 0; period < 20; ++period) {
     for (int i = 0; i < 6; ++i) {  // free, building up to 0.93
