@@ -529,7 +529,8 @@ TEST(DogmFilter, HugeScanIsDecimatedDeterministicallyWithBoundedWork) {
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(r.detections_used, DogmParams::defaults().time.max_detections);
   EXPECT_EQ(r.detections_decimated, 200000u - r.detections_used);
-  EXPECT_LT(s, 10.0);
+  // Bounded work, asserted as work (speed belongs to dogm_bench): every cell at most once.
+  EXPECT_LE(r.measured_cells, static_cast<std::size_t>(f.geometry().numCells()));
   EXPECT_EQ(invariantViolation(f), "");
   std::cout << "200k-detection scan: " << s * 1e3 << " ms, " << r.measured_cells
             << " measured cells, " << r.num_particles << " particles\n";
