@@ -457,6 +457,30 @@ TEST(RadarScenesIo, NonFiniteRowsAreSkippedAndCounted) {
   EXPECT_NE(stats.summary().find("nonfinite 3"), std::string::npos) << stats.summary();
 }
 
+// tests/fuzz fuzz_radarscenes_hdf5, crash-d08edb22: /odometry rows 9.9e18 us apart (a corrupt
+// radar_data.h5). The interpolation between them, and the writer's closest-sample search,
+// subtracted int64 timestamps, which overflowed (undefined behaviour, UBSan).
+TEST(RadarScenesIo, OdometryTimestampsFarApartInterpolateWithoutOverflow) {
+  TempDir tmp;
+  rs::writeSensorsJson((tmp.path() / "sensors.json").string(), testSensors());
+  rs::writeSequencesJson((tmp.path() / "sequences.json").string(), {{"sequence_1", "train"}});
+  rs::SequenceWriter w((tmp.path() / "sequence_1").string(), "sequence_1", "train");
+  const std::int64_t t0 = -6322801215864242176, t1 = 3558798517141255779, t = 1000100000;
+  std::vector<rs::OdometrySample> odo(2);
+  odo[0] = {t0, -10.0, 5.0, 0.0, 2.0, 0.0};
+  odo[1] = {t1, 10.0, 5.0, 0.0, 4.0, 0.0};
+  w.setOdometry(odo);
+  w.appendScan(t, 1, {makeRow(0, 11, "")});
+  w.finish();
+  rs::ReadStats stats;
+  const auto scans = readAll(tmp.path(), &stats);
+  ASSERT_EQ(scans.size(), 1u);
+  const long double f = (static_cast<long double>(t) - t0) / (static_cast<long double>(t1) - t0);
+  EXPECT_NEAR(scans[0].scan.ego.x_m, static_cast<double>(-10.0L + 20.0L * f), 1e-9);
+  EXPECT_NEAR(scans[0].scan.ego.vx_mps, static_cast<double>(2.0L + 2.0L * f), 1e-9);
+  EXPECT_EQ(scans[0].odometry_index, 1);  // t is 3.6e18 us from t1, 6.3e18 us from t0
+}
+
 TEST(RadarScenesIo, UnknownSensorBackwardsTimeAndDecimationAreSkippedAndCounted) {
   TempDir tmp;
   const Written w = writeDataset(tmp.path());

@@ -1,9 +1,15 @@
 // Converters between core types and messages: exact values, quantisation bounds, and refusals.
 #include <gtest/gtest.h>
 
+#include <fastdds/rtps/common/SerializedPayload.h>
+
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <vector>
 
 #include "rdogm/convert/convert.hpp"
+#include "rdogm_msgs/msg/RadarScanPubSubTypes.h"
 
 namespace {
 
@@ -175,6 +181,37 @@ TEST(ConvertObjects, RoundTripAndMarkersStartWithDeleteAll) {
   convert::toMarkers({}, 156862647501, markers);
   ASSERT_EQ(markers.markers().size(), 1u);
   EXPECT_EQ(markers.markers()[0].action(), 3);
+}
+
+// tests/fuzz fuzz_radar_scan, crash-4e363dc5: a sample on rt/radar/scan whose first CDR byte is
+// not 0. Fast CDR throws BadParamException, which the generated RadarScanPubSubType::deserialize
+// did not catch; Fast DDS 2.9 calls it inside DataReader::take_next_sample without a try, so the
+// exception ended dogm_node. With idl/patch_type_support.cmake the type support refuses the bytes
+// and leaves a default message, which fromMsg refuses like any scan without coverage.
+TEST(ConvertRadarScan, MalformedCdrSampleIsRefusedByTheTypeSupportAndThenByFromMsg) {
+  RadarScanData s;
+  s.timestamp_us = 100022342;
+  s.sensor = {3, 3.6, -0.8, -0.785, 1.309, 70.0, 0.3, 0.0175, 0.15, 0.1};
+  s.ego = {250.0, -120.0, 0.61, 1.5, 0.0};
+  s.detections.push_back({3.3, -3.8, 3.0, -0.88, 0.05, -0.1, 12.5});
+  rdogm_msgs::msg::RadarScan m;
+  convert::toMsg(s, m);
+  rdogm_msgs::msg::RadarScanPubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&m)());
+  ASSERT_TRUE(type.serialize(&m, &payload));
+  rdogm_msgs::msg::RadarScan back;
+  ASSERT_TRUE(type.deserialize(&payload, &back));  // the well-formed sample
+  EXPECT_EQ(back.sensor_id(), 3u);
+  ASSERT_EQ(back.detections().size(), 1u);
+
+  payload.data[0] = 0x01;  // encapsulation: the first byte must be 0
+  bool accepted = true;
+  EXPECT_NO_THROW(accepted = type.deserialize(&payload, &back));
+  EXPECT_FALSE(accepted);
+  EXPECT_EQ(back.sensor_id(), 0u);  // reset to a default message, nothing half-read
+  EXPECT_TRUE(back.detections().empty());
+  RadarScanData scan;
+  EXPECT_NE(convert::fromMsg(back, scan).find("invalid sensor coverage"), std::string::npos);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 //    car's cells dynamic near its true position, the occupancy view given to a late joiner.
 // 2. Bad input (non-finite ego state, NaN detections, a timestamp going back, a 10 s gap): the
 //    node reports, skips, and goes on; every grid it publishes stays valid.
+// 3. Malformed CDR samples on rt/radar/scan (found by tests/fuzz): dropped, the node goes on.
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -58,6 +59,17 @@ float maxDynamicNear(const rdogm::GridSnapshot& g, double x, double y, double ra
   }
   return best;
 }
+
+/// The RadarScan type support, except that every sample leaves with its first CDR byte set to 1
+/// (the encapsulation must start with 0): a malformed sample from some participant in the domain.
+class CorruptRadarScanPubSubType : public rdogm_msgs::msg::RadarScanPubSubType {
+ public:
+  bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
+    if (!RadarScanPubSubType::serialize(data, payload)) return false;
+    payload->data[0] = 0x01;
+    return true;
+  }
+};
 
 class DogmNode : public ::testing::Test {
  protected:
@@ -227,6 +239,69 @@ TEST_F(DogmNode, BadScansAreReportedSkippedAndTheNodeGoesOn) {
   EXPECT_NE(log.find("non-finite ego state"), std::string::npos) << log;
   EXPECT_NE(log.find("scan skipped"), std::string::npos) << log;
   EXPECT_NE(log.find("non-finite detections 2"), std::string::npos) << log;
+}
+
+// tests/fuzz fuzz_radar_scan, crash-4e363dc5: Fast CDR threw on such a sample inside the
+// generated RadarScanPubSubType::deserialize, which Fast DDS calls in DataReader::take_next_sample
+// without a try: the exception ended dogm_node ("terminate called after throwing an instance of
+// BadParamException"). Since idl/patch_type_support.cmake the type support refuses the bytes and
+// Fast DDS 2.9 drops the sample; the node goes on with the next scan and exits normally.
+TEST_F(DogmNode, MalformedCdrSamplesAreDroppedAndTheNodeGoesOn) {
+  const int domain = rdogm::test::testDomain() + 1;
+  rdogm::dds::ParticipantOptions o;
+  o.domain_id = domain;
+  o.name = "node_malformed_sample_test";
+  rdogm::dds::Participant participant(o);
+  rdogm::dds::Reader<rdogm_msgs::msg::DynamicGridPubSubType> grids(participant, topics::kGrid,
+                                                                   topics::gridReaderAllQos());
+  rdogm::dds::Writer<rdogm_msgs::msg::RadarScanPubSubType> scans(participant, topics::kRadarScan,
+                                                                 topics::radarScanLosslessQos());
+  o.name = "node_malformed_sample_injector";
+  rdogm::dds::Participant injector(o);  // its own participant: another type support, same name
+  rdogm::dds::Writer<CorruptRadarScanPubSubType> corrupt(injector, topics::kRadarScan,
+                                                         topics::radarScanLosslessQos());
+  startNode(domain);
+  ASSERT_TRUE(scans.waitForMatch(1, std::chrono::seconds(20)));
+  ASSERT_TRUE(corrupt.waitForMatch(1, std::chrono::seconds(20)));
+  ASSERT_TRUE(grids.waitForMatch(1, std::chrono::seconds(20)));
+
+  rdogm::RadarScanData scan;
+  scan.sensor.id = 1;
+  scan.sensor.x_m = 3.9;
+  scan.sensor.fov_half_rad = 0.8;
+  scan.sensor.max_range_m = 80.0;
+  rdogm::Detection d;
+  d.x_m = 23.9;
+  d.range_m = 20.0;
+  d.rcs_dbsm = 10.0;
+  scan.detections.push_back(d);
+  rdogm_msgs::msg::RadarScan msg;
+  scan.timestamp_us = 1000000;
+  rdogm::convert::toMsg(scan, msg);
+  ASSERT_TRUE(scans.write(msg));  // grid 1
+  ASSERT_TRUE(scans.waitForAcknowledgments(std::chrono::seconds(10)));
+  for (int k = 0; k < 3; ++k) {
+    scan.timestamp_us = 1050000 + 50000 * k;
+    rdogm::convert::toMsg(scan, msg);
+    ASSERT_TRUE(corrupt.write(msg));  // dropped
+  }
+  ASSERT_TRUE(corrupt.waitForAcknowledgments(std::chrono::seconds(10)));
+  scan.timestamp_us = 1200000;
+  rdogm::convert::toMsg(scan, msg);
+  ASSERT_TRUE(scans.write(msg));  // grid 2: the node is still there
+  ASSERT_TRUE(scans.waitForAcknowledgments(std::chrono::seconds(10)));
+
+  std::vector<std::int64_t> stamps;
+  rdogm_msgs::msg::DynamicGrid gmsg;
+  rdogm::GridSnapshot g;
+  while (stamps.size() < 2 && grids.takeWait(gmsg, std::chrono::seconds(10))) {
+    ASSERT_EQ(rdogm::convert::fromMsg(gmsg, g), "");
+    stamps.push_back(g.timestamp_us);
+  }
+  EXPECT_EQ(stamps, (std::vector<std::int64_t>{1000000, 1200000}));
+  EXPECT_EQ(stopNode(), 0);
+  const std::string log = rdogm::test::readFile(dir_ / "node.log");
+  EXPECT_NE(log.find("stopped: 2 scans, 2 grids"), std::string::npos) << log;
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 // Bad input to the DOGM core that no other suite pins: duplicate timestamps (two radars stamped
-// alike, or one scan delivered twice) and a scan whose detections all carry the same RCS.
+// alike, or one scan delivered twice), a scan whose detections all carry the same RCS, and the
+// inputs tests/fuzz found (docs/reliability.md, "Fuzzing").
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -30,6 +31,15 @@ rdogm::RadarScanData wallScan(std::int64_t t_us, int sensor_id, double rcs_step)
     s.detections.push_back(d);
   }
   return s;
+}
+
+rdogm::SensorMount mount(int id, double x_m, double y_m, double yaw_rad) {
+  rdogm::SensorMount m;
+  m.id = id;
+  m.x_m = x_m;
+  m.y_m = y_m;
+  m.yaw_rad = yaw_rad;
+  return m;
 }
 
 std::string gridProblem(const DogmFilter& f) {
@@ -79,6 +89,87 @@ TEST(CoreBadInput, ScanWithAllRcsEqualIsUsedLikeAnyOtherAndTheWallBecomesOccupie
   const auto& cells = equal.cells();
   EXPECT_GT(cells.p_static[c] + cells.p_dynamic[c], 0.5f)
       << "equal RCS weighs every detection fully (weight 1), the wall is occupied";
+}
+
+// tests/fuzz fuzz_radar_scan, timeout-2c266ef9: a RadarScan whose ego yaw is 3.686e228 rad
+// (finite, so fromMsg passes it). The FOV inverse sensor model wrapped the sensor yaw with a
+// subtract-2-pi loop that never ended. The update must end, as an empty scan, with a valid grid,
+// and so must the next one 50 ms later.
+TEST(CoreBadInput, HugeFiniteEgoYawIsWrappedAndTheUpdateEnds) {
+  rdogm::RadarScanData s;
+  s.timestamp_us = 100022342;
+  s.sensor = mount(3, 3.6, -0.8, -0.7853981633974483);
+  s.sensor.fov_half_rad = 1.3089969389957472;
+  s.sensor.min_range_m = 0.3;
+  s.sensor.max_range_m = 70.0;
+  s.ego.x_m = 250.02745224246001;
+  s.ego.y_m = -119.98077773288853;
+  s.ego.yaw_rad = 3.6860993165733396e+228;
+  s.ego.vx_mps = 1.35571894189e-312;
+  s.ego.yaw_rate_rps = 1.357414182533e-312;
+  DogmFilter f(DogmParams::defaults(), 1);
+  EXPECT_EQ(f.update(s).status, UpdateStatus::kEmptyScan);
+  EXPECT_EQ(gridProblem(f), "");
+  s.timestamp_us += 50000;
+  s.detections.push_back(wallScan(0, 3, 0.0).detections[0]);
+  EXPECT_EQ(f.update(s).status, UpdateStatus::kOk);
+  EXPECT_EQ(gridProblem(f), "");
+}
+
+// tests/fuzz fuzz_radar_scan, crash-ec7ba4ec (HSBOF-RS, ray-casting ISM): a sensor mounted
+// 2.8e172 m from the vehicle. The ray caster converted the sensor's world position to an int cell
+// index before checking it lies in the grid (undefined behaviour, reported by UBSan in
+// build-asan and build-fuzz). Likewise a detection whose position is far from what its range
+// says. Both must leave the update well defined and the grid valid.
+TEST(CoreBadInput, FarSensorOrDetectionInRayCastModeDoesNotOverflowTheCellIndex) {
+  DogmParams p = DogmParams::defaults();
+  p.applyMode(rdogm::dogm::Mode::kHsbofRs);
+  DogmFilter f(p, 1);
+  rdogm::RadarScanData s;
+  s.timestamp_us = 100010569;
+  s.sensor = mount(2, -2.814908645074262e+172, -7.952617507603973e-192, 0.7853981633974483);
+  s.sensor.fov_half_rad = 1.3089969389957472;
+  s.sensor.min_range_m = 0.3;
+  s.sensor.max_range_m = 70.0;
+  s.sensor.range_std_m = 1.318041150745077e+158;
+  s.sensor.range_rate_std_mps = 1.2731975563e-314;
+  s.ego.x_m = -7.621641903041043e-295;
+  s.ego.y_m = 2.913592912244994e+160;
+  s.ego.yaw_rad = -7.795470010268092e-259;
+  EXPECT_NE(f.update(s).status, UpdateStatus::kSkippedInvalid);
+  EXPECT_EQ(gridProblem(f), "");
+
+  DogmFilter g(p, 1);
+  rdogm::RadarScanData near = wallScan(1000000, 1, 0.5);
+  near.detections[3].x_m = 1e200;  // range still says 20 m
+  near.detections[4].y_m = -1e200;
+  EXPECT_EQ(g.update(near).status, UpdateStatus::kOk);
+  EXPECT_EQ(gridProblem(g), "");
+}
+
+// tests/fuzz fuzz_radar_scan, crash-4aab0c34 (radar-centric, FOV ISM): azimuth_std 6.1e247 rad
+// and range_std 1.5e171 m, finite and >= 0 so the core accepts them. The angular footprint was
+// converted to an int sector index before being clamped to the FOV (undefined behaviour, UBSan).
+TEST(CoreBadInput, HugeAzimuthStdDoesNotOverflowTheFovSectorIndex) {
+  DogmFilter f(DogmParams::defaults(), 1);
+  rdogm::RadarScanData s;
+  s.timestamp_us = 100022342;
+  s.sensor = mount(3, 3.6, -0.8, -0.7853981633974483);
+  s.sensor.fov_half_rad = 1.3089969389957472;
+  s.sensor.min_range_m = 0.3;
+  s.sensor.max_range_m = 6.989001509089888e+228;
+  s.sensor.azimuth_std_rad = 6.082719493755485e+247;
+  s.sensor.range_std_m = 1.4730776391705403e+171;
+  s.sensor.range_rate_std_mps = 3.0744660990895622e+25;
+  s.ego.x_m = 250.0;
+  s.ego.y_m = -119.98077773288703;
+  s.ego.yaw_rad = 0.6108652381980155;
+  s.ego.vx_mps = 1.5;
+  s.detections.push_back({3.302525758743286, -3.828575849533081, 3.043149948120117,
+                          -0.8833065629005432, 0.04727241024374962, -0.09935570508241653,
+                          12.470157623291016});
+  EXPECT_EQ(f.update(s).status, UpdateStatus::kOk);
+  EXPECT_EQ(gridProblem(f), "");
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 //    with the new node), and the restarted node publishes valid grids, one per scan it received.
 // 2. Bridge faster than the node (--rate 0 against a 200 m grid): every scan is processed (bridge
 //    published == node scans == node grids == scans of the sequence), resident memory bounded.
+// 3. A malformed PointCloud2 sample into dogm_bridge --ros2-input (found by tests/fuzz): refused
+//    and counted, the bridge goes on with the next cloud.
 // Late joiners of rt/dogm/occupancy and rt/static_map/octomap are pinned elsewhere
 // (docs/reliability.md).
 #include <gtest/gtest.h>
@@ -15,7 +17,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -25,10 +29,13 @@
 
 #include "../common/process.hpp"
 #include "../dds/dds_test_util.hpp"
+#include "nav_msgs/msg/OdometryPubSubTypes.h"
 #include "rdogm/convert/convert.hpp"
 #include "rdogm/dds/endpoint.hpp"
 #include "rdogm/dds/topics.hpp"
 #include "rdogm_msgs/msg/DynamicGridPubSubTypes.h"
+#include "rdogm_msgs/msg/RadarScanPubSubTypes.h"
+#include "sensor_msgs/msg/PointCloud2PubSubTypes.h"
 
 namespace fs = std::filesystem;
 namespace topics = rdogm::dds::topics;
@@ -94,6 +101,51 @@ long rssKb(pid_t pid, const char* field) {
     if (line.rfind(key, 0) == 0) return std::stol(line.substr(key.size()));
   }
   return -1;
+}
+
+/// The PointCloud2 type support, except that is_bigendian leaves as the byte 2 (Fast CDR accepts
+/// only 0 and 1): a malformed sample from some participant in the domain. The byte sits right
+/// after the fields sequence, which for `fieldsEnd` fields ends `fieldsEnd` bytes into the payload.
+class CorruptPointCloud2PubSubType : public sensor_msgs::msg::PointCloud2PubSubType {
+ public:
+  bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
+    auto* cloud = static_cast<sensor_msgs::msg::PointCloud2*>(data);
+    const bool big = cloud->is_bigendian();
+    cloud->is_bigendian(false);
+    if (!PointCloud2PubSubType::serialize(data, payload)) return false;
+    std::vector<std::uint8_t> little(payload->data, payload->data + payload->length);
+    cloud->is_bigendian(true);
+    if (!PointCloud2PubSubType::serialize(data, payload)) return false;
+    cloud->is_bigendian(big);
+    for (std::uint32_t i = 0; i < payload->length; ++i) {
+      if (payload->data[i] != little[i]) payload->data[i] = 2;  // the is_bigendian byte
+    }
+    return true;
+  }
+};
+
+sensor_msgs::msg::PointCloud2 oneTargetCloud(std::int64_t t_us) {
+  sensor_msgs::msg::PointCloud2 c;
+  c.header().stamp(rdogm::convert::toRosTime(t_us));
+  c.header().frame_id("radar_1");
+  std::vector<sensor_msgs::msg::PointField> fields(4);
+  const char* names[] = {"x", "y", "z", "radial_speed"};
+  for (std::uint32_t k = 0; k < 4; ++k) {
+    fields[k].name(names[k]);
+    fields[k].offset(4 * k);
+    fields[k].datatype(7);  // FLOAT32
+    fields[k].count(1);
+  }
+  c.fields(fields);
+  c.height(1);
+  c.width(1);
+  c.point_step(16);
+  c.row_step(16);
+  const float point[4] = {20.0f, 1.0f, 0.0f, -2.0f};
+  std::vector<std::uint8_t> bytes(16);
+  std::memcpy(bytes.data(), point, 16);
+  c.data(bytes);
+  return c;
 }
 
 class Faults : public ::testing::Test {
@@ -284,7 +336,76 @@ TEST_F(Faults, BridgeFasterThanASlowNodeLosesNothingAndMemoryStaysBounded) {
   EXPECT_EQ(grids, total) << "and became a grid";
   EXPECT_NE(log("node.log").find("grid 1000 x 1000"), std::string::npos) << log("node.log");
   // Bounded: a queue of every waiting scan would grow with the run; the node's history is 10.
+  // Not under AddressSanitizer (build-asan): freed memory stays in its quarantine (256 MB), so
+  // resident memory says nothing about the program's (measured: +244 MB, flat without ASan).
+#ifndef __SANITIZE_ADDRESS__
   EXPECT_LE(peak_kb - early_kb, 32 * 1024) << "node resident memory grew during the run";
+#endif
+}
+
+// tests/fuzz fuzz_ros2_input, crash-c07955db: Fast CDR threw on such a sample inside the
+// generated PointCloud2PubSubType::deserialize, which Fast DDS calls in DataReader::take without a
+// try, on the bridge's listener thread: the exception ended dogm_bridge. Since
+// idl/patch_type_support.cmake the type support refuses the bytes and Fast DDS 2.9 drops the
+// sample (take skips a sample whose deserialize fails); the clouds before and after it become
+// scans and the bridge exits normally.
+TEST_F(Faults, MalformedPointCloud2IsRefusedAndTheRos2BridgeGoesOn) {
+  rdogm::dds::ParticipantOptions o;
+  o.domain_id = rdogm::test::testDomain();
+  o.name = "faults_ros2_input_test";
+  rdogm::dds::Participant participant(o);
+  rdogm::dds::Reader<rdogm_msgs::msg::RadarScanPubSubType> scans(participant, topics::kRadarScan,
+                                                                 topics::radarScanLosslessQos());
+  rdogm::dds::Writer<sensor_msgs::msg::PointCloud2PubSubType> clouds(
+      participant, topics::kRos2Points, topics::ros2RadarQos());
+  rdogm::dds::Writer<nav_msgs::msg::OdometryPubSubType> odometry(participant, topics::kRos2Odom,
+                                                                 topics::ros2OdomQos());
+  o.name = "faults_ros2_input_injector";
+  rdogm::dds::Participant injector(o);  // its own participant: another type support, same name
+  rdogm::dds::Writer<CorruptPointCloud2PubSubType> corrupt(injector, topics::kRos2Points,
+                                                           topics::ros2RadarQos());
+  const pid_t bridge = start({"dogm_bridge", "--ros2-input", "--inputs", "points", "--domain",
+                              domain_, "--progress-period", "0.5"},
+                             "bridge.log");
+  ASSERT_TRUE(clouds.waitForMatch(1, 20s)) << log("bridge.log");
+  ASSERT_TRUE(corrupt.waitForMatch(1, 20s)) << log("bridge.log");
+  ASSERT_TRUE(odometry.waitForMatch(1, 20s)) << log("bridge.log");
+  ASSERT_TRUE(scans.waitForMatch(1, 20s)) << log("bridge.log");
+
+  for (int k = 0; k <= 8; ++k) {  // 1.0 .. 1.4 s, 8 m/s straight ahead
+    nav_msgs::msg::Odometry m;
+    m.header().stamp(rdogm::convert::toRosTime(1000000 + 50000 * k));
+    m.header().frame_id("odom");
+    m.child_frame_id("base_link");
+    m.pose().pose().position().x(0.4 * k);
+    m.pose().pose().orientation().w(1.0);
+    m.twist().twist().linear().x(8.0);
+    ASSERT_TRUE(odometry.write(m));
+  }
+  auto good = oneTargetCloud(1100000);
+  ASSERT_TRUE(clouds.write(good));
+  std::this_thread::sleep_for(200ms);
+  auto bad = oneTargetCloud(1200000);
+  ASSERT_TRUE(corrupt.write(bad));
+  std::this_thread::sleep_for(200ms);
+  good = oneTargetCloud(1300000);
+  ASSERT_TRUE(clouds.write(good));
+
+  std::vector<std::int64_t> stamps;
+  rdogm_msgs::msg::RadarScan msg;
+  while (stamps.size() < 2 && scans.takeWait(msg, 15s)) {
+    rdogm::RadarScanData s;
+    ASSERT_EQ(rdogm::convert::fromMsg(msg, s), "");
+    stamps.push_back(s.timestamp_us);
+  }
+  EXPECT_EQ(stamps, (std::vector<std::int64_t>{1100000, 1300000}));
+  ASSERT_TRUE(running(bridge)) << log("bridge.log");
+  kill(bridge, SIGTERM);
+  EXPECT_EQ(rdogm::test::waitProcess(bridge, 20s), 0) << log("bridge.log");
+  const std::string l = log("bridge.log");
+  EXPECT_NE(l.find("ros2-input done: clouds 2, returns 0, odometry 9, published 2, refused 0,"),
+            std::string::npos)
+      << l;
 }
 
 }  // namespace

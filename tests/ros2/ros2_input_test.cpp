@@ -1,6 +1,7 @@
 // ROS 2 input: the converters (PointCloud2, radar_msgs/RadarScan, Odometry → points and ego
 // samples) and the bridge core (sensors config, odometry interpolation, scan assembly with ego
 // compensation, drop rules).
+#include <fastdds/rtps/common/SerializedPayload.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,6 +14,7 @@
 #include "rdogm/bridge/ros2_input.hpp"
 #include "rdogm/convert/convert.hpp"
 #include "rdogm/convert/ros2_input.hpp"
+#include "sensor_msgs/msg/PointCloud2PubSubTypes.h"
 
 namespace {
 
@@ -269,6 +271,46 @@ TEST(PointCloud2Parser, NonFinitePointsAreSkippedAndCounted) {
   const auto pts = parse(makeCloud(kPacked, 20, false, pts_in), &info);
   EXPECT_EQ(pts.size(), 2u);
   EXPECT_EQ(info.nonfinite, 1u);
+}
+
+std::vector<std::uint8_t> serializeCloud(sensor_msgs::msg::PointCloud2& c) {
+  sensor_msgs::msg::PointCloud2PubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&c)());
+  EXPECT_TRUE(type.serialize(&c, &payload));
+  return std::vector<std::uint8_t>(payload.data, payload.data + payload.length);
+}
+
+// tests/fuzz fuzz_ros2_input, crash-c07955db: a PointCloud2 sample whose is_bigendian byte is
+// neither 0 nor 1. Fast CDR throws BadParamException, which the generated
+// PointCloud2PubSubType::deserialize did not catch, so it escaped from the DataReader's take in
+// dogm_bridge --ros2-input. Now the type support refuses the bytes and leaves a default message,
+// which the parser refuses (no x/y fields).
+TEST(PointCloud2Parser, MalformedCdrSampleIsRefusedByTheTypeSupportAndThenByTheParser) {
+  auto c = makeCloud(kPacked, 20, false, kPoints);
+  const auto little = serializeCloud(c);
+  c.is_bigendian(true);
+  auto bytes = serializeCloud(c);
+  ASSERT_EQ(bytes.size(), little.size());
+  std::size_t flag = 0;  // the one byte that differs is is_bigendian
+  while (flag < bytes.size() && bytes[flag] == little[flag]) ++flag;
+  ASSERT_LT(flag, bytes.size());
+  bytes[flag] = 2;
+
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(bytes.size()));
+  std::memcpy(payload.data, bytes.data(), bytes.size());
+  payload.length = static_cast<std::uint32_t>(bytes.size());
+  sensor_msgs::msg::PointCloud2PubSubType type;
+  sensor_msgs::msg::PointCloud2 back;
+  bool accepted = true;
+  EXPECT_NO_THROW(accepted = type.deserialize(&payload, &back));
+  EXPECT_FALSE(accepted);
+  EXPECT_TRUE(back.fields().empty());  // reset to a default message, nothing half-read
+  EXPECT_TRUE(back.data().empty());
+  std::vector<RadarPoint> pts;
+  RadarPointsInfo info;
+  EXPECT_NE(rdogm::convert::fromPointCloud2(back, pts, info).find("has no x/y fields"),
+            std::string::npos);
+  EXPECT_TRUE(pts.empty());
 }
 
 rdogm::bridge::Ros2Sensor radar1() {

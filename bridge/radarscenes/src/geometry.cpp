@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace rdogm::radarscenes {
 
@@ -60,6 +61,16 @@ static EgoState toEgo(const OdometrySample& s) {
   return e;
 }
 
+namespace {
+
+/// to − from in microseconds for to >= from, exact over the whole int64 range (the signed
+/// difference overflows for timestamps far apart, as a corrupt file can have; tests/fuzz).
+double elapsedUs(std::int64_t from, std::int64_t to) {
+  return static_cast<double>(static_cast<std::uint64_t>(to) - static_cast<std::uint64_t>(from));
+}
+
+}  // namespace
+
 EgoState interpolateEgo(const std::vector<OdometrySample>& odometry, std::int64_t timestamp_us) {
   if (odometry.empty()) return EgoState{};
   if (timestamp_us <= odometry.front().timestamp_us) return toEgo(odometry.front());
@@ -69,8 +80,8 @@ EgoState interpolateEgo(const std::vector<OdometrySample>& odometry, std::int64_
                        [](std::int64_t t, const OdometrySample& s) { return t < s.timestamp_us; });
   const OdometrySample& b = *it;
   const OdometrySample& a = *(it - 1);
-  const double f = static_cast<double>(timestamp_us - a.timestamp_us) /
-                   static_cast<double>(b.timestamp_us - a.timestamp_us);
+  const double f =
+      elapsedUs(a.timestamp_us, timestamp_us) / elapsedUs(a.timestamp_us, b.timestamp_us);
   EgoState e;
   e.x_m = a.x_seq_m + f * (b.x_seq_m - a.x_seq_m);
   e.y_m = a.y_seq_m + f * (b.y_seq_m - a.y_seq_m);
@@ -90,7 +101,8 @@ std::size_t closestOdometryIndex(const std::vector<OdometrySample>& odometry,
   if (it == odometry.end()) return odometry.size() - 1;
   const std::size_t hi = static_cast<std::size_t>(it - odometry.begin());
   const std::size_t lo = hi - 1;
-  return (timestamp_us - odometry[lo].timestamp_us) <= (odometry[hi].timestamp_us - timestamp_us)
+  return elapsedUs(odometry[lo].timestamp_us, timestamp_us) <=
+                 elapsedUs(timestamp_us, odometry[hi].timestamp_us)
              ? lo
              : hi;
 }
