@@ -20,6 +20,11 @@ if(RDOGM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer
                       -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined,float-cast-overflow)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12 with -fsanitize reports std::function inside <regex> as maybe-uninitialized (a false
+    # positive in libstdc++ that the plain build does not show).
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
 endif()
 option(RDOGM_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; instruments everything, docs/reliability.md)" OFF)
 if(RDOGM_FUZZ)

@@ -373,7 +373,10 @@ class CycloneRos2Pipeline : public ::testing::Test {
   // Half real time: on the shared 2-core machine six processes (and the 2 MB grid stream to the
   // exporter) make dogm_node slower than the 95 scans/s of five radars; the bridge would then
   // drop scans as too old, which is right for a live system but not what this test is about.
-  static constexpr const char* kPlayRate = "0.5";
+  // RDOGM_TEST_PLAY_RATE overrides it (scripts/test.sh: 0.2 for the sanitizer build, whose
+  // processes are several times slower).
+  static inline const std::string kPlayRate =
+      std::getenv("RDOGM_TEST_PLAY_RATE") != nullptr ? std::getenv("RDOGM_TEST_PLAY_RATE") : "0.5";
   static constexpr double kBoxGate_m = 2.5;
   static constexpr std::int64_t kCarVisibleAfterUs = 3500000;
   static inline fs::path dir_;
