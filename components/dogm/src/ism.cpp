@@ -87,13 +87,17 @@ void RadarFovIsm::compute(const GridGeometry& geom, const SensorPose& pose,
   // Werber [21]: footprint of each detection from its angular and range uncertainty (at least the
   // cell containing it); the sectors it covers are free up to its near edge.
   const std::size_t n = dets.size();
+  const double footprint_cap_m = 2.0 * (geom.width + geom.height) * geom.resolution_m;
   half_range_.resize(n);
   half_az_.resize(n);
   double max_extent_m = half_diag;
   double max_det_range_m = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const double r = dets.range_m[i];
-    const double hr = p_.range_sigma_factor * mount.range_std_m + half_diag;
+    // A footprint longer than the grid says nothing more than one as long as the grid: bounded,
+    // so that a huge (finite) range_std stays finite in float and in the sums below (tests/fuzz).
+    const double hr =
+        std::min(p_.range_sigma_factor * mount.range_std_m + half_diag, footprint_cap_m);
     const double ha = p_.angular_sigma_factor * mount.azimuth_std_rad +
                       std::asin(std::min(1.0, half_diag / std::max(r, half_diag)));
     half_range_[i] = static_cast<float>(hr);
