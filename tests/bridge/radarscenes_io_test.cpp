@@ -570,6 +570,31 @@ TEST(RadarScenesIo, VariableLengthStringIsRefused) {
   EXPECT_NE(err.find("'uuid' is a variable-length string"), std::string::npos) << err;
 }
 
+// tests/fuzz fuzz_radarscenes_hdf5 crash-16003d12: the byte offset of the /odometry member "vx"
+// (32 in a 48-byte row) changed to 2097151999 in the file's datatype message. HDF5 1.10 accepted
+// it and H5Dread crashed (SEGV inside H5T__conv_struct_opt); now the reader refuses the file.
+TEST(RadarScenesIo, CompoundMemberOffsetOutsideTheRowIsRefusedNotRead) {
+  TempDir tmp;
+  writeDataset(tmp.path());
+  const fs::path path = tmp.path() / "sequence_1" / "radar_data.h5";
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  // Datatype message (version 1, no checksum): the member name, NUL-padded to 8 bytes, then its
+  // 4-byte little-endian offset. The odometry row is timestamp, x_seq, y_seq, yaw_seq, vx, yaw_rate.
+  const std::string vx_member("vx\0\0\0\0\0\0\x20\0\0\0", 12);
+  const std::size_t at = bytes.find(vx_member);
+  ASSERT_NE(at, std::string::npos) << "layout of the datatype message changed";
+  const char corrupt[4] = {'\xff', '\xff', '\xff', '\x7c'};  // 2097151999 as in the finding
+  bytes.replace(at + 8, 4, corrupt, 4);
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+  const std::string err = errorOf([&] { readAll(tmp.path()); });
+  EXPECT_NE(err.find("radar_data.h5"), std::string::npos) << err;
+  EXPECT_NE(err.find("/odometry member 4 lies outside its 48-byte row"), std::string::npos) << err;
+}
+
 TEST(RadarScenesIo, TruncatedHdf5IsRefused) {
   TempDir tmp;
   writeDataset(tmp.path());

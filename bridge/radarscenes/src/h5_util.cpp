@@ -121,6 +121,21 @@ void checkMembers(hid_t file_type, hid_t mem_type, const std::string& file,
   if (H5Tget_class(file_type) != H5T_COMPOUND) {
     throw FormatError(file, dataset + " is not a compound dataset");
   }
+  // Every member inside the row: HDF5 1.10 does not check a member offset read from the file and
+  // its conversion then reads outside its buffer (tests/fuzz, fuzz_radarscenes_hdf5 crash-16003d12:
+  // a member at offset 2097151999 of a 48-byte row crashed inside H5Dread).
+  const std::size_t row_size = H5Tget_size(file_type);
+  const int nf = H5Tget_nmembers(file_type);
+  if (row_size == 0 || nf < 0) throw FormatError(file, dataset + " has a corrupt row type");
+  for (int i = 0; i < nf; ++i) {
+    Handle mt(H5Tget_member_type(file_type, static_cast<unsigned>(i)));
+    const std::size_t off = H5Tget_member_offset(file_type, static_cast<unsigned>(i));
+    const std::size_t size = mt.valid() ? H5Tget_size(mt.get()) : 0;
+    if (size == 0 || off > row_size || size > row_size - off) {
+      throw FormatError(file, dataset + " member " + std::to_string(i) + " lies outside its " +
+                                  std::to_string(row_size) + "-byte row (corrupt file)");
+    }
+  }
   const int n = H5Tget_nmembers(mem_type);
   for (int i = 0; i < n; ++i) {
     std::unique_ptr<char, decltype(&H5free_memory)> name(
