@@ -30,6 +30,7 @@ state:
   vr_noise_floor_mps: 0.1     # lower bound of the range-rate noise in P(v_r != 0) = Phi((|v_r| - thr) / sigma)
   conflict_to_unknown: 1.0    # grid update: share of conflicting mass given to unknown (1 Yager, 0 Dempster); docs/algorithm.md 7
   free_mass_max: 1.0          # free evidence of one scan is at most this (a radar misses targets); 1 = eq. 7 as is
+  occupied_hold_s: 0.0        # a miss within this time of an occupied measurement of the cell is no free evidence; 0 = off (docs/algorithm.md 6)
 
 correction:
   s_l: 0.5                      # eq. 14, paper value

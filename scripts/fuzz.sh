@@ -28,7 +28,9 @@ for t in "${targets[@]}"; do
   mkdir -p "$corpus" "$artifacts"
   log="$artifacts/run.log"
   start=$(date +%s)
-  if "$exe" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+  # A fixed seed (RDOGM_FUZZ_SEED, 1): every run explores the same mutation sequence from the
+  # seeds, so what one machine passed the next repeats (a faster one gets further).
+  if "$exe" -seed="${RDOGM_FUZZ_SEED:-1}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
        -artifact_prefix="$artifacts/" "$corpus" "$root/tests/fuzz/corpus/$t" >"$log" 2>&1; then
     runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log")
     cov=$(grep -oE 'cov: [0-9]+' "$log" | tail -1)

@@ -595,6 +595,35 @@ TEST(RadarScenesIo, CompoundMemberOffsetOutsideTheRowIsRefusedNotRead) {
   EXPECT_NE(err.find("/odometry member 4 lies outside its 48-byte row"), std::string::npos) << err;
 }
 
+// fuzz_radarscenes_hdf5 (out-of-memory): a corrupt row size made the reader allocate 1.9 GB of
+// conversion buffers before reading a row. Rows beyond 64 KiB are refused.
+TEST(RadarScenesIo, HugeRowTypeIsRefusedBeforeAnyBufferIsSized) {
+  TempDir tmp;
+  writeDataset(tmp.path());
+  const std::string path = (tmp.path() / "sequence_1" / "radar_data.h5").string();
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  H5Ldelete(f, "/radar_data", H5P_DEFAULT);
+  const char* names[] = {"timestamp", "sensor_id", "range_sc",       "azimuth_sc", "rcs",
+                         "vr",        "vr_compensated", "x_cc",      "y_cc",       "x_seq",
+                         "y_seq",     "label_id", "uuid", "track_id"};
+  hid_t t = H5Tcreate(H5T_COMPOUND, std::size_t{1} << 22);  // 4 MiB rows
+  std::size_t off = 0;
+  for (const char* n : names) {
+    H5Tinsert(t, n, off, H5T_IEEE_F64LE);
+    off += 8;
+  }
+  const hsize_t rows = 0;
+  hid_t sp = H5Screate_simple(1, &rows, nullptr);
+  hid_t d = H5Dcreate2(f, "/radar_data", t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  H5Dclose(d);
+  H5Sclose(sp);
+  H5Tclose(t);
+  H5Fclose(f);
+  const std::string err = errorOf([&] { readAll(tmp.path()); });
+  EXPECT_NE(err.find("radar_data.h5"), std::string::npos) << err;
+  EXPECT_NE(err.find("/radar_data rows of 4194304 bytes"), std::string::npos) << err;
+}
+
 TEST(RadarScenesIo, TruncatedHdf5IsRefused) {
   TempDir tmp;
   writeDataset(tmp.path());

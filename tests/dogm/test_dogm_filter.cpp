@@ -258,6 +258,47 @@ TEST(DogmFilter, WallSeenRepeatedlyBecomesStaticAndSpaceBeforeItFree) {
   EXPECT_EQ(f.numParticles(), 0u);         // nothing dynamic, no particles
 }
 
+// state.occupied_hold_s: a radar that misses an object within the hold time of a scan that saw
+// it gives no free evidence there; after the hold its miss counts again.
+TEST(DogmFilter, OccupiedHoldWithholdsFreeEvidenceOfAMissWithinTheHoldTimeOnly) {
+  const SensorMount m1 = frontRadar(1), m2 = frontRadar(2);
+  const EgoState e = ego(0, 0, 0);
+  const auto pole = segment(e, m1, 12.0, -0.2, 12.0, 0.2, 0.1);
+  struct Outcome {
+    float free_after_miss, static_after_miss, static_after_late_miss;
+    std::size_t held;
+  };
+  auto run = [&](double hold_s) {
+    DogmParams p = DogmParams::defaults();
+    p.state.occupied_hold_s = hold_s;
+    DogmFilter f(p, 1);
+    for (int k = 0; k < 4; ++k) f.update(scan(k * kStepUs, m1, e, pole));  // seen: static
+    const int c = f.geometry().cellIndex(12.05, 0.05);
+    const std::int64_t t_seen = 3 * kStepUs;
+    Outcome o{};
+    const UpdateResult r = f.update(scan(t_seen + 20000, m2, e, {}));  // 20 ms later: a miss
+    EXPECT_EQ(invariantViolation(f), "");
+    o.held = r.held_cells;
+    o.free_after_miss = f.cells().p_free[c];
+    o.static_after_miss = f.cells().p_static[c];
+    f.update(scan(t_seen + 200000, m2, e, {}));  // 200 ms after the last hit: beyond the hold
+    o.static_after_late_miss = f.cells().p_static[c];
+    return o;
+  };
+  const Outcome off = run(0.0), on = run(0.05);
+  // Without the hold one empty scan erases the object: implicit free space (eq. 7, mass ~1)
+  // against its static mass, the conflict going to unknown (measured 1e-4 = the floor).
+  EXPECT_LT(off.static_after_miss, 0.05f);
+  EXPECT_EQ(off.held, 0u);
+  // With it the miss carries no free evidence: the cell stays static (measured 0.97; only
+  // eq. 17 decays it).
+  EXPECT_LT(on.free_after_miss, 0.01f);
+  EXPECT_GT(on.static_after_miss, 0.9f);
+  EXPECT_GT(on.held, 0u);
+  // 200 ms after the last hit (hold 50 ms) a miss counts again, as without the hold.
+  EXPECT_LT(on.static_after_late_miss, 0.05f);
+}
+
 TEST(DogmFilter, TargetWithRangeRate5mpsIsDynamicWithinTwoScans) {
   DogmFilter f(DogmParams::defaults(), 1);
   const SensorMount m = frontRadar();

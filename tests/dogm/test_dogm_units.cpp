@@ -651,6 +651,8 @@ TEST(Config, BadValuesAreRefusedNamingTheKey) {
   EXPECT_NE(errorOf("state: {conflict_to_unknown: 2}").find("state.conflict_to_unknown"),
             std::string::npos);
   EXPECT_NE(errorOf("state: {free_mass_max: 1.5}").find("state.free_mass_max"), std::string::npos);
+  EXPECT_NE(errorOf("state: {occupied_hold_s: -0.1}").find("state.occupied_hold_s"),
+            std::string::npos);
   EXPECT_NE(errorOf("ism: {implicit_free_weight: -0.1}").find("ism.implicit_free_weight"),
             std::string::npos);
   EXPECT_NE(errorOf("dynablox: {t_static_cycles: 0}").find("dynablox.t_static_cycles"),

@@ -127,6 +127,14 @@ void checkMembers(hid_t file_type, hid_t mem_type, const std::string& file,
   const std::size_t row_size = H5Tget_size(file_type);
   const int nf = H5Tget_nmembers(file_type);
   if (row_size == 0 || nf < 0) throw FormatError(file, dataset + " has a corrupt row type");
+  // The reader sizes its conversion buffers from the row (kConversionRows rows): a corrupt size
+  // asked for 1.9 GB (fuzz_radarscenes_hdf5, out-of-memory). A RadarScenes row is ~140 bytes.
+  constexpr std::size_t kMaxRowBytes = 64 * 1024;
+  if (row_size > kMaxRowBytes) {
+    throw FormatError(file, dataset + " rows of " + std::to_string(row_size) +
+                                " bytes (more than " + std::to_string(kMaxRowBytes) +
+                                ": corrupt file)");
+  }
   for (int i = 0; i < nf; ++i) {
     Handle mt(H5Tget_member_type(file_type, static_cast<unsigned>(i)));
     const std::size_t off = H5Tget_member_offset(file_type, static_cast<unsigned>(i));

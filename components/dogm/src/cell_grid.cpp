@@ -15,6 +15,8 @@ void CellGrid::resize(int width, int height) {
   for (auto* v : {&free_run, &static_run, &free_before}) v->assign(n, 0);
   for (auto& v : scratch4_) v.assign(n, 0.0f);
   scratch_u8_.assign(n, 0);
+  last_occupied_us.assign(n, kNeverUs);
+  scratch_i64_.assign(n, kNeverUs);
   fillUnknown();
 }
 
@@ -26,6 +28,7 @@ void CellGrid::fillUnknown() {
   std::fill(free_run.begin(), free_run.end(), 0);
   std::fill(static_run.begin(), static_run.end(), 0);
   std::fill(free_before.begin(), free_before.end(), 0);
+  std::fill(last_occupied_us.begin(), last_occupied_us.end(), kNeverUs);
 }
 
 template <typename T>
@@ -63,6 +66,7 @@ void CellGrid::shift(int dcol, int drow) {
   shiftArray(free_run, scratch_u8_, dcol, drow, std::uint8_t{0});
   shiftArray(static_run, scratch_u8_, dcol, drow, std::uint8_t{0});
   shiftArray(free_before, scratch_u8_, dcol, drow, std::uint8_t{0});
+  shiftArray(last_occupied_us, scratch_i64_, dcol, drow, kNeverUs);
 }
 
 namespace {
@@ -149,6 +153,7 @@ void CellGrid::decayAndShift(float uf, float us, float ud, int dcol, int drow) {
   shiftArray(free_run, scratch_u8_, dcol, drow, std::uint8_t{0});
   shiftArray(static_run, scratch_u8_, dcol, drow, std::uint8_t{0});
   shiftArray(free_before, scratch_u8_, dcol, drow, std::uint8_t{0});
+  shiftArray(last_occupied_us, scratch_i64_, dcol, drow, kNeverUs);
 }
 
 }  // namespace rdogm::dogm

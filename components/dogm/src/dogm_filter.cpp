@@ -398,6 +398,32 @@ void DogmFilter::birthParticles(const SensorPose& pose, std::int64_t t_us, Updat
   }
 }
 
+std::size_t DogmFilter::holdOccupied(std::int64_t t_us) {
+  // Radars miss targets: within state.occupied_hold_s of a scan that measured a cell occupied, a
+  // scan (of any sensor) that finds the cell free says that it missed the object, not that the
+  // object left. The free mass becomes unknown (no evidence); the occupied cells are stamped.
+  const std::uint64_t hold_us = static_cast<std::uint64_t>(p_.state.occupied_hold_s * 1e6);
+  std::int64_t* last = cells_.last_occupied_us.data();
+  std::size_t held = 0;
+  const std::size_t n = meas_.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::int32_t c = meas_.cell[k];
+    if (meas_.cls[k] == MeasClass::kOccupied) {
+      last[c] = t_us;
+    } else if (meas_.m_f[k] > 0.0f && last[c] != CellGrid::kNeverUs &&
+               // t_us >= last[c] (earlier timestamps are refused): exact as unsigned
+               static_cast<std::uint64_t>(t_us) - static_cast<std::uint64_t>(last[c]) <= hold_us) {
+      meas_.m_u[k] += meas_.m_f[k];
+      meas_.m_f[k] = 0.0f;
+      // Not an observation either: Radar-Dynablox counts only cycles that observed the cell, and
+      // a held cell would otherwise count as static for the whole hold (one clutter return).
+      meas_.cls[k] = MeasClass::kUnknown;
+      ++held;
+    }
+  }
+  return held;
+}
+
 UpdateResult DogmFilter::update(const RadarScanData& scan) {
   UpdateResult r;
   const Clock::time_point t_start = Clock::now();
@@ -465,6 +491,7 @@ UpdateResult DogmFilter::update(const RadarScanData& scan) {
   r.time.ism_ms = msSince(t_step);
   // 2) cell states (eqs. 5-12)
   state_model_.compute(meas_, dets_, cells_, scan.sensor.range_rate_std_mps);
+  if (p_.state.occupied_hold_s > 0.0) r.held_cells = holdOccupied(t);
   prev_argmax_dyn_.resize(meas_.size());
   for (std::size_t k = 0; k < meas_.size(); ++k) {
     prev_argmax_dyn_[k] = cells_.argmax(meas_.cell[k]) == kD ? 1 : 0;

@@ -142,6 +142,7 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root) {
     m.get("vr_noise_floor_mps", p.state.vr_noise_floor_mps);
     m.get("free_mass_max", p.state.free_mass_max);
     m.get("conflict_to_unknown", p.state.conflict_to_unknown);
+    m.get("occupied_hold_s", p.state.occupied_hold_s);
     m.finish();
   }
   {
@@ -257,6 +258,7 @@ void DogmParams::validate() const {
   requireRange("state.vr_noise_floor_mps", state.vr_noise_floor_mps, 0.0, 100.0, true);
   requireRange("state.free_mass_max", state.free_mass_max, 0.0, 1.0);
   requireRange("state.conflict_to_unknown", state.conflict_to_unknown, 0.0, 1.0);
+  requireRange("state.occupied_hold_s", state.occupied_hold_s, 0.0, 10.0);
   requireRange("correction.s_l", correction.s_l, 0.0, 1.0);
   requireRange("correction.d_l", correction.d_l, 0.0, 1.0);
   requireRange("correction.velocity_threshold_mps", correction.velocity_threshold_mps, 0.0, 100.0);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "rdogm/dogm/grid_geometry.hpp"
@@ -55,6 +56,9 @@ class CellGrid {
   std::vector<std::uint8_t> free_run;     ///< consecutive cycles of high-confidence free space
   std::vector<std::uint8_t> static_run;   ///< consecutive cycles classified static
   std::vector<std::uint8_t> free_before;  ///< free_run when the current static run started
+  /// Time of the last scan that measured the cell occupied (kNeverUs: never); state.occupied_hold_s.
+  std::vector<std::int64_t> last_occupied_us;
+  static constexpr std::int64_t kNeverUs = std::numeric_limits<std::int64_t>::min() / 4;
 
   /// argmax of the four states of a cell (ties: the lower index, unknown first).
   int argmax(int cell) const {
@@ -68,6 +72,7 @@ class CellGrid {
   int height_ = 0;
   std::vector<float> scratch4_[4];
   std::vector<std::uint8_t> scratch_u8_;
+  std::vector<std::int64_t> scratch_i64_;
 };
 
 }  // namespace rdogm::dogm

@@ -47,6 +47,7 @@ struct UpdateResult {
   double dt_s = 0.0;                     ///< time since the previous used scan
   std::size_t measured_cells = 0;        ///< |C_meas|
   std::size_t corrected_cells = 0;       ///< eq. 14 applied
+  std::size_t held_cells = 0;            ///< free evidence withheld (state.occupied_hold_s)
   std::size_t false_static_cells = 0;    ///< converted by Radar-Dynablox
   std::size_t particles_born = 0;
   std::size_t births_refused = 0;  ///< particles not created because of max_particles
@@ -86,6 +87,7 @@ class DogmFilter {
   void followEgo(const EgoState& ego, int& dcol, int& drow);
   void prepareDetections(const RadarScanData& scan, const SensorPose& pose, UpdateResult& r);
   void updateParticleWeights(const SensorPose& pose, double vr_std_mps);
+  std::size_t holdOccupied(std::int64_t t_us);
   void birthParticles(const SensorPose& pose, std::int64_t t_us, UpdateResult& r);
 
   DogmParams p_;

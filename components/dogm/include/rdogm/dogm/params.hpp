@@ -51,6 +51,9 @@ struct StateParams {
   double conflict_to_unknown =
       1.0;                     ///< grid update: share of conflict to unknown (1 Yager, 0 Dempster)
   double free_mass_max = 1.0;  ///< free evidence of one scan is at most this (radars miss targets)
+  /// A cell measured occupied takes no free evidence from any scan for this long afterwards (a
+  /// radar that misses an object is no evidence against another that saw it); 0 = off.
+  double occupied_hold_s = 0.0;
 };
 
 struct CorrectionParams {
