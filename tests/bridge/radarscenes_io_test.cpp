@@ -513,26 +513,31 @@ TEST(RadarScenesIo, UnknownSensorBackwardsTimeAndDecimationAreSkippedAndCounted)
 
 // ----- refused: clear error naming file and field -----
 
+// Replaces /radar_data of the dataset's sequence_1 by an empty-valued dataset of `type` with
+// `rows` rows (the type is closed), and returns what reading the dataset throws.
+std::string readWithRadarDataOfType(const fs::path& dir, hid_t type, hsize_t rows) {
+  const std::string path = (dir / "sequence_1" / "radar_data.h5").string();
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  H5Ldelete(f, "/radar_data", H5P_DEFAULT);
+  hid_t sp = H5Screate_simple(1, &rows, nullptr);
+  hid_t d = H5Dcreate2(f, "/radar_data", type, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  H5Dclose(d);
+  H5Sclose(sp);
+  H5Tclose(type);
+  H5Fclose(f);
+  return errorOf([&] { readAll(dir); });
+}
+
 TEST(RadarScenesIo, MissingMemberIsRefusedNamingIt) {
   TempDir tmp;
   writeDataset(tmp.path());
-  const std::string path = (tmp.path() / "sequence_1" / "radar_data.h5").string();
-  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-  H5Ldelete(f, "/radar_data", H5P_DEFAULT);
   hid_t t = H5Tcreate(H5T_COMPOUND, 8 + 4 * 8);
   std::size_t off = 0;
   for (const char* n : {"timestamp", "sensor_id", "range_sc", "azimuth_sc", "vr"}) {
     H5Tinsert(t, n, off, off == 0 ? H5T_STD_I64LE : H5T_IEEE_F64LE);
     off += 8;
   }
-  const hsize_t rows = 6;
-  hid_t sp = H5Screate_simple(1, &rows, nullptr);
-  hid_t d = H5Dcreate2(f, "/radar_data", t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  H5Dclose(d);
-  H5Sclose(sp);
-  H5Tclose(t);
-  H5Fclose(f);
-  const std::string err = errorOf([&] { readAll(tmp.path()); });
+  const std::string err = readWithRadarDataOfType(tmp.path(), t, 6);
   EXPECT_NE(err.find("radar_data.h5"), std::string::npos) << err;
   EXPECT_NE(err.find("no member 'rcs'"), std::string::npos) << err;
 }
@@ -540,9 +545,6 @@ TEST(RadarScenesIo, MissingMemberIsRefusedNamingIt) {
 TEST(RadarScenesIo, VariableLengthStringIsRefused) {
   TempDir tmp;
   writeDataset(tmp.path());
-  const std::string path = (tmp.path() / "sequence_1" / "radar_data.h5").string();
-  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-  H5Ldelete(f, "/radar_data", H5P_DEFAULT);
   hid_t vs = H5Tcopy(H5T_C_S1);
   H5Tset_size(vs, H5T_VARIABLE);
   const char* names[] = {"timestamp", "sensor_id", "range_sc",       "azimuth_sc",
@@ -557,15 +559,8 @@ TEST(RadarScenesIo, VariableLengthStringIsRefused) {
   }
   H5Tinsert(t, "uuid", off, vs);
   H5Tinsert(t, "track_id", off + vsize, vs);
-  const hsize_t rows = 6;
-  hid_t sp = H5Screate_simple(1, &rows, nullptr);
-  hid_t d = H5Dcreate2(f, "/radar_data", t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  H5Dclose(d);
-  H5Sclose(sp);
-  H5Tclose(t);
+  const std::string err = readWithRadarDataOfType(tmp.path(), t, 6);
   H5Tclose(vs);
-  H5Fclose(f);
-  const std::string err = errorOf([&] { readAll(tmp.path()); });
   EXPECT_NE(err.find("radar_data.h5"), std::string::npos) << err;
   EXPECT_NE(err.find("'uuid' is a variable-length string"), std::string::npos) << err;
 }
@@ -583,7 +578,8 @@ TEST(RadarScenesIo, CompoundMemberOffsetOutsideTheRowIsRefusedNotRead) {
     bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }
   // Datatype message (version 1, no checksum): the member name, NUL-padded to 8 bytes, then its
-  // 4-byte little-endian offset. The odometry row is timestamp, x_seq, y_seq, yaw_seq, vx, yaw_rate.
+  // 4-byte little-endian offset. The odometry row is timestamp, x_seq, y_seq, yaw_seq, vx,
+  // yaw_rate.
   const std::string vx_member("vx\0\0\0\0\0\0\x20\0\0\0", 12);
   const std::size_t at = bytes.find(vx_member);
   ASSERT_NE(at, std::string::npos) << "layout of the datatype message changed";
@@ -600,26 +596,16 @@ TEST(RadarScenesIo, CompoundMemberOffsetOutsideTheRowIsRefusedNotRead) {
 TEST(RadarScenesIo, HugeRowTypeIsRefusedBeforeAnyBufferIsSized) {
   TempDir tmp;
   writeDataset(tmp.path());
-  const std::string path = (tmp.path() / "sequence_1" / "radar_data.h5").string();
-  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-  H5Ldelete(f, "/radar_data", H5P_DEFAULT);
-  const char* names[] = {"timestamp", "sensor_id", "range_sc",       "azimuth_sc", "rcs",
-                         "vr",        "vr_compensated", "x_cc",      "y_cc",       "x_seq",
-                         "y_seq",     "label_id", "uuid", "track_id"};
+  const char* names[] = {"timestamp", "sensor_id",      "range_sc", "azimuth_sc", "rcs",
+                         "vr",        "vr_compensated", "x_cc",     "y_cc",       "x_seq",
+                         "y_seq",     "label_id",       "uuid",     "track_id"};
   hid_t t = H5Tcreate(H5T_COMPOUND, std::size_t{1} << 22);  // 4 MiB rows
   std::size_t off = 0;
   for (const char* n : names) {
     H5Tinsert(t, n, off, H5T_IEEE_F64LE);
     off += 8;
   }
-  const hsize_t rows = 0;
-  hid_t sp = H5Screate_simple(1, &rows, nullptr);
-  hid_t d = H5Dcreate2(f, "/radar_data", t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  H5Dclose(d);
-  H5Sclose(sp);
-  H5Tclose(t);
-  H5Fclose(f);
-  const std::string err = errorOf([&] { readAll(tmp.path()); });
+  const std::string err = readWithRadarDataOfType(tmp.path(), t, 0);
   EXPECT_NE(err.find("radar_data.h5"), std::string::npos) << err;
   EXPECT_NE(err.find("/radar_data rows of 4194304 bytes"), std::string::npos) << err;
 }

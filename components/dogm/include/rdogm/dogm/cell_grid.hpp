@@ -56,7 +56,8 @@ class CellGrid {
   std::vector<std::uint8_t> free_run;     ///< consecutive cycles of high-confidence free space
   std::vector<std::uint8_t> static_run;   ///< consecutive cycles classified static
   std::vector<std::uint8_t> free_before;  ///< free_run when the current static run started
-  /// Time of the last scan that measured the cell occupied (kNeverUs: never); state.occupied_hold_s.
+  /// Time of the last scan that measured the cell occupied (kNeverUs: never);
+  /// state.occupied_hold_s.
   std::vector<std::int64_t> last_occupied_us;
   static constexpr std::int64_t kNeverUs = std::numeric_limits<std::int64_t>::min() / 4;
 
