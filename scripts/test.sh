@@ -86,12 +86,8 @@ if [ "${RDOGM_SKIP_FUZZ:-0}" != 1 ]; then
     echo "== fuzz: build (-j$jobs)"
     cmake --build "$fuzz_dir" -j"$jobs" --target fuzz
     elapsed "fuzz build"
-    # fuzz_radarscenes_hdf5 is left out here: within 60 s it finds crashes inside libhdf5 1.10.8
-    # itself (corrupt local heap, H5HL_protect via H5Dopen2), which no check in our reader can
-    # prevent; it needs the HDF5 reader in its own process (docs/reliability.md). Run it by hand:
-    # scripts/fuzz.sh build-fuzz 60 radarscenes_hdf5
     echo "== fuzz: ${RDOGM_FUZZ_SECONDS:-60} s per target"
-    bash scripts/fuzz.sh "$fuzz_dir" "${RDOGM_FUZZ_SECONDS:-60}" radarscenes_json ros2_input radar_scan
+    bash scripts/fuzz.sh "$fuzz_dir" "${RDOGM_FUZZ_SECONDS:-60}"
     elapsed "fuzz runs"
   else
     echo "== fuzz: skipped (no clang with libFuzzer; scripts/bootstrap.sh installs it)"

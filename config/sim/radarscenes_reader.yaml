@@ -14,3 +14,6 @@ decimate: 1
 recompute_vr_compensated: false
 # A stored vr_compensated further than this from the recomputed one counts as a mismatch.
 vr_compensated_tolerance_mps: 0.05
+# Read each radar_data.h5 once in a child process first: libhdf5 crashing on a corrupt file
+# becomes a one-line error naming the file (docs/reliability.md). One extra read per sequence.
+isolate_hdf5: true

@@ -610,6 +610,38 @@ TEST(RadarScenesIo, HugeRowTypeIsRefusedBeforeAnyBufferIsSized) {
   EXPECT_NE(err.find("/radar_data rows of 4194304 bytes"), std::string::npos) << err;
 }
 
+// fuzz_radarscenes_hdf5 crash-e3be221f (kept as tests/bridge/data/fuzz_hdf5_local_heap_crash.h5):
+// a corrupt local heap crashes libhdf5 1.10.8 itself inside H5Dopen2 (SEGV in H5HL_protect,
+// before any check of ours can run). ReaderOptions::isolate_hdf5 reads the file in a child
+// process first, so the crash becomes a FormatError naming the file and this process goes on.
+TEST(RadarScenesIo, FileThatCrashesLibhdf5IsRefusedAndTheReaderProcessSurvives) {
+  TempDir tmp;
+  writeDataset(tmp.path());
+  const fs::path h5 = tmp.path() / "sequence_1" / "radar_data.h5";
+  fs::copy_file(fs::path(RDOGM_SOURCE_DIR) / "tests/bridge/data/fuzz_hdf5_local_heap_crash.h5", h5,
+                fs::copy_options::overwrite_existing);
+  const std::string err = errorOf([&] { readAll(tmp.path()); });
+  EXPECT_NE(err.find("radar_data.h5"), std::string::npos) << err;
+  EXPECT_NE(err.find("corrupt file"), std::string::npos) << err;
+  // The same dataset without the corruption still reads (the check costs a read, nothing else).
+  TempDir ok;
+  writeDataset(ok.path());
+  EXPECT_EQ(readAll(ok.path()).size(), 3u);
+}
+
+// fuzz_radarscenes_hdf5 crash-d7fb3fab (tests/bridge/data/fuzz_hdf5_odometry_extent.h5): the
+// /odometry extent says more rows than a std::vector can hold; the row buffer threw
+// std::length_error, not a FormatError, and ended the process.
+TEST(RadarScenesIo, RowCountBeyondWhatTheFileCanHoldIsRefused) {
+  TempDir tmp;
+  writeDataset(tmp.path());
+  fs::copy_file(fs::path(RDOGM_SOURCE_DIR) / "tests/bridge/data/fuzz_hdf5_odometry_extent.h5",
+                tmp.path() / "sequence_1" / "radar_data.h5", fs::copy_options::overwrite_existing);
+  const std::string err = errorOf([&] { readAll(tmp.path()); });
+  EXPECT_NE(err.find("radar_data.h5"), std::string::npos) << err;
+  EXPECT_NE(err.find("/odometry claims"), std::string::npos) << err;
+}
+
 TEST(RadarScenesIo, TruncatedHdf5IsRefused) {
   TempDir tmp;
   writeDataset(tmp.path());

@@ -119,6 +119,7 @@ ReaderOptions ReaderOptions::fromYaml(const std::string& path) {
   get(root, "decimate", o.decimate);
   get(root, "recompute_vr_compensated", o.recompute_vr_compensated);
   get(root, "vr_compensated_tolerance_mps", o.vr_compensated_tolerance_mps);
+  get(root, "isolate_hdf5", o.isolate_hdf5);
   if (o.decimate < 1) throw FormatError(path, "key 'decimate' must be >= 1");
   return o;
 }

@@ -1,9 +1,15 @@
 #include "rdogm/radarscenes/sequence_reader.hpp"
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstdio>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -81,6 +87,19 @@ struct SequenceReader::Impl {
     return nullptr;
   }
 
+  // A corrupt extent asked for more rows than memory can hold (fuzz_radarscenes_hdf5: a
+  // std::length_error from the row buffer). Even compressed, a row takes more than 1/64 byte.
+  void checkRowCount(hsize_t n, const char* dataset) const {
+    std::error_code ec;
+    const std::uintmax_t bytes = fs::file_size(h5_path, ec);
+    const double max_rows = 64.0 * static_cast<double>(ec ? 0 : bytes) + 1e6;
+    if (static_cast<double>(n) > max_rows) {
+      throw FormatError(h5_path, std::string(dataset) + " claims " + std::to_string(n) +
+                                     " rows in a file of " + std::to_string(ec ? 0 : bytes) +
+                                     " bytes (corrupt file)");
+    }
+  }
+
   void readOdometry() {
     h5::Handle dset(H5Dopen2(file.get(), "/odometry", H5P_DEFAULT));
     if (!dset.valid()) throw FormatError(h5_path, "no dataset /odometry");
@@ -93,6 +112,7 @@ struct SequenceReader::Impl {
     }
     hsize_t n = 0;
     H5Sget_simple_extent_dims(space.get(), &n, nullptr);
+    checkRowCount(n, "/odometry");
     std::vector<h5::OdometryMemRow> rows(n);
     if (n > 0 && H5Dread(dset.get(), mtype.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, rows.data()) < 0) {
       throw FormatError(h5_path, "cannot read /odometry (truncated or corrupt file)");
@@ -123,6 +143,7 @@ struct SequenceReader::Impl {
     }
     hsize_t n = 0;
     H5Sget_simple_extent_dims(radar_space.get(), &n, nullptr);
+    checkRowCount(n, "/radar_data");
     num_rows = n;
     const std::size_t row_bytes = std::max(H5Tget_size(ftype.get()), sizeof(h5::RadarMemRow));
     tconv.assign(h5::kConversionRows * row_bytes, 0);
@@ -221,7 +242,53 @@ SequenceReader::SequenceReader(SequenceReader&&) noexcept = default;
 SequenceReader& SequenceReader::operator=(SequenceReader&&) noexcept = default;
 SequenceReader::~SequenceReader() = default;
 
+namespace {
+// Reads the whole sequence in a child process first (ReaderOptions::isolate_hdf5). A child that
+// ends normally, or with a FormatError, says nothing: the same deterministic reading follows here
+// and reports the same error itself. A child killed by a signal, or ended by a sanitizer (exit
+// code 1), met a crash of libhdf5 on this file: refused here before this process reads it.
+void checkInChildProcess(const std::string& h5_path, const std::function<void()>& read_all) {
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) return;  // no child possible: read in this process as without the option
+  if (pid == 0) {
+    int code = 0;
+    try {
+      read_all();
+    } catch (...) {
+      code = 2;
+    }
+    _exit(code);  // no atexit handlers, no flush of the parent's buffers
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return;
+  }
+  if (WIFSIGNALED(status)) {
+    throw FormatError(h5_path, "the HDF5 library crashed reading it (signal " +
+                                   std::to_string(WTERMSIG(status)) + "): corrupt file");
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) != 0 && WEXITSTATUS(status) != 2) {
+    throw FormatError(h5_path, "reading it failed in the checking process (exit " +
+                                   std::to_string(WEXITSTATUS(status)) + "): corrupt file");
+  }
+}
+}  // namespace
+
 SequenceReader SequenceReader::open(const Dataset& dataset, const std::string& sequence_name) {
+  if (dataset.options().isolate_hdf5) {
+    const fs::path h5 = fs::path(dataset.sequenceDir(sequence_name)) / "radar_data.h5";
+    checkInChildProcess(h5.string(), [&] {
+      SequenceReader r = openHere(dataset, sequence_name);
+      ScanRecord rec;
+      while (r.next(rec)) {
+      }
+    });
+  }
+  return openHere(dataset, sequence_name);
+}
+
+SequenceReader SequenceReader::openHere(const Dataset& dataset, const std::string& sequence_name) {
   h5::silenceErrors();
   auto impl = std::make_unique<Impl>();
   impl->name = sequence_name;

@@ -20,6 +20,10 @@ struct ReaderOptions {
   bool recompute_vr_compensated = false;
   /// A stored vr_compensated further than this from the recomputed value counts as a mismatch.
   double vr_compensated_tolerance_mps = 0.05;
+  /// Read each radar_data.h5 once in a child process before reading it here. libhdf5 1.10 trusts
+  /// a file's metadata and can crash on a corrupt file (tests/fuzz); the child's crash becomes a
+  /// FormatError naming the file. Costs one extra read of the file per open (POSIX fork).
+  bool isolate_hdf5 = true;
 
   /// Reads the options from a YAML file (keys as the field names; angles in degrees where the key
   /// ends in _deg). Throws FormatError naming the file and key.

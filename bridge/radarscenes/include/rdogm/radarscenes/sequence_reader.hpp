@@ -87,6 +87,7 @@ class SequenceReader {
  private:
   struct Impl;
   explicit SequenceReader(std::unique_ptr<Impl> impl);
+  static SequenceReader openHere(const Dataset& dataset, const std::string& sequence_name);
   std::unique_ptr<Impl> impl_;
 };
 
