@@ -15,9 +15,15 @@ void CellGrid::resize(int width, int height) {
   for (auto* v : {&free_run, &static_run, &free_before}) v->assign(n, 0);
   for (auto& v : scratch4_) v.assign(n, 0.0f);
   scratch_u8_.assign(n, 0);
+  last_occupied_us.clear();  // only with the occupied hold (enableOccupiedHold)
+  scratch_i64_.clear();
+  fillUnknown();
+}
+
+void CellGrid::enableOccupiedHold() {
+  const std::size_t n = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
   last_occupied_us.assign(n, kNeverUs);
   scratch_i64_.assign(n, kNeverUs);
-  fillUnknown();
 }
 
 void CellGrid::fillUnknown() {
@@ -66,7 +72,7 @@ void CellGrid::shift(int dcol, int drow) {
   shiftArray(free_run, scratch_u8_, dcol, drow, std::uint8_t{0});
   shiftArray(static_run, scratch_u8_, dcol, drow, std::uint8_t{0});
   shiftArray(free_before, scratch_u8_, dcol, drow, std::uint8_t{0});
-  shiftArray(last_occupied_us, scratch_i64_, dcol, drow, kNeverUs);
+  if (!last_occupied_us.empty()) shiftArray(last_occupied_us, scratch_i64_, dcol, drow, kNeverUs);
 }
 
 namespace {
@@ -153,7 +159,7 @@ void CellGrid::decayAndShift(float uf, float us, float ud, int dcol, int drow) {
   shiftArray(free_run, scratch_u8_, dcol, drow, std::uint8_t{0});
   shiftArray(static_run, scratch_u8_, dcol, drow, std::uint8_t{0});
   shiftArray(free_before, scratch_u8_, dcol, drow, std::uint8_t{0});
-  shiftArray(last_occupied_us, scratch_i64_, dcol, drow, kNeverUs);
+  if (!last_occupied_us.empty()) shiftArray(last_occupied_us, scratch_i64_, dcol, drow, kNeverUs);
 }
 
 }  // namespace rdogm::dogm

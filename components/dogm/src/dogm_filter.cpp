@@ -75,6 +75,7 @@ DogmFilter::DogmFilter(const DogmParams& params, std::uint64_t seed)
   geom_.height = n;
   geom_.resolution_m = p_.grid.resolution_m;
   cells_.resize(n, n);
+  if (p_.state.occupied_hold_s > 0.0) cells_.enableOccupiedHold();
   particles_.resetIndex(n * n);
   touched_.assign(static_cast<std::size_t>(n) * n, 0);
   meas_.reserve(static_cast<std::size_t>(n) * n);

@@ -34,6 +34,8 @@ inline int argmax4(T u, T f, T s, T d) {
 class CellGrid {
  public:
   void resize(int width, int height);
+  /// Allocates last_occupied_us (state.occupied_hold_s > 0); without it the array stays empty.
+  void enableOccupiedHold();
   /// Every cell unknown (P(unk) = 1), history cleared.
   void fillUnknown();
   /// Moves the content so that new cell (c, r) holds old cell (c + dcol, r + drow); cells that
@@ -56,8 +58,8 @@ class CellGrid {
   std::vector<std::uint8_t> free_run;     ///< consecutive cycles of high-confidence free space
   std::vector<std::uint8_t> static_run;   ///< consecutive cycles classified static
   std::vector<std::uint8_t> free_before;  ///< free_run when the current static run started
-  /// Time of the last scan that measured the cell occupied (kNeverUs: never);
-  /// state.occupied_hold_s.
+  /// Time of the last scan that measured the cell occupied (kNeverUs: never); empty unless
+  /// enableOccupiedHold() was called (state.occupied_hold_s > 0).
   std::vector<std::int64_t> last_occupied_us;
   static constexpr std::int64_t kNeverUs = std::numeric_limits<std::int64_t>::min() / 4;
 
