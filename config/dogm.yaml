@@ -30,7 +30,7 @@ state:
   vr_noise_floor_mps: 0.1     # lower bound of the range-rate noise in P(v_r != 0) = Phi((|v_r| - thr) / sigma)
   conflict_to_unknown: 1.0    # grid update: share of conflicting mass given to unknown (1 Yager, 0 Dempster); docs/algorithm.md 7
   free_mass_max: 1.0          # free evidence of one scan is at most this (a radar misses targets); 1 = eq. 7 as is
-  occupied_hold_s: 0.0        # a miss within this time of an occupied measurement of the cell is no free evidence; 0 = off (docs/algorithm.md 6)
+  occupied_hold_s: 0.2        # a miss within this time of an occupied measurement of the cell is no free evidence; 0 = off (docs/algorithm.md 6)
 
 correction:
   s_l: 0.5                      # eq. 14, paper value
@@ -43,6 +43,8 @@ dynablox:
   t_free_cycles: 12       # T_free: required earlier high-confidence free cycles (observations; 4 converted flickering wall edges)
   free_confidence: 0.95   # P(free) that counts as high-confidence free space (0.8 is reached right in front of walls)
   birth_max_speed_mps: 2.0  # speed bound of particles born in converted cells (slow objects: pedestrians)
+  neighbour_static_cycles: 10 # Dynablox ever-free rule: a cell static this many cycles clears its neighbours' free history; 0 = off (docs/algorithm.md 9)
+  neighbour_radius_cells: 5   # Chebyshev radius of that neighbourhood
 
 particles:
   max_particles: 200000              # hard cap of the pool (births beyond it are refused and counted)

@@ -560,6 +560,73 @@ TEST(FalseStaticDetector, RepositoryValuesIgnoreWallEdgeFlickerAndConvertAPedest
   EXPECT_EQ(g.argmax(1), kD);
 }
 
+TEST(FalseStaticDetector, LongStaticCellClearsTheFreeHistoryOfItsNeighboursOnly) {
+  // Dynablox's ever-free rule (docs/algorithm.md 9): the crossing-car scene's remaining false
+  // dynamic objects were the ends of parked cars and walls near the moving ego, whose cells
+  // alternate between confident free and static. A cell static for neighbour_static_cycles
+  // observations (a wall) clears the free history within neighbour_radius_cells, so a cell 3
+  // cells from it is not converted; the same history 11 cells away (a pedestrian on the road) is.
+  const DynabloxParams p = DogmParams::fromYamlFile(RDOGM_CONFIG_DIR "/dogm.yaml").dynablox;
+  ASSERT_EQ(p.neighbour_static_cycles, 10);
+  ASSERT_EQ(p.neighbour_radius_cells, 5);
+  for (const bool rule_on : {true, false}) {
+    DynabloxParams q = p;
+    if (!rule_on) q.neighbour_static_cycles = 0;
+    FalseStaticDetector fsd(q);
+    CellGrid g;
+    g.resize(12, 3);
+    const int wall = 1 * 12 + 0, near = 1 * 12 + 3, far = 1 * 12 + 11;
+    auto set = [&](int c, float u, float f, float s, float d) { setCell(g, c, u, f, s, d); };
+    int near_conv = 0, far_conv = 0, wall_conv = 0;
+    for (int i = 0; i < 40; ++i) {  // the wall is static throughout; the others free 30, static 10
+      set(wall, 0.1f, 0.05f, 0.85f, 0.0f);
+      wall_conv += fsd.observe(g, wall);
+      const bool free_phase = i < 30;
+      for (const int c : {near, far}) {
+        if (free_phase) {
+          set(c, 0.02f, 0.98f, 0.0f, 0.0f);
+        } else {
+          set(c, 0.2f, 0.1f, 0.7f, 0.0f);
+        }
+      }
+      near_conv += fsd.observe(g, near);
+      far_conv += fsd.observe(g, far);
+    }
+    EXPECT_EQ(wall_conv, 0);
+    EXPECT_EQ(far_conv, 6) << "static observations 5..10 (> T_static = 4), rule on: " << rule_on;
+    EXPECT_EQ(near_conv, rule_on ? 0 : 6) << "rule on: " << rule_on;
+    EXPECT_EQ(g.argmax(far), kD);
+  }
+}
+
+TEST(FalseStaticDetector, ConvertedCellsDoNotClearTheirNeighbours) {
+  // A pedestrian that stops on the road: its converted cells stay static-like for long, but they
+  // are latched as dynamic and must not take the free history of the pedestrian's other cells.
+  DynabloxParams p = DogmParams::fromYamlFile(RDOGM_CONFIG_DIR "/dogm.yaml").dynablox;
+  FalseStaticDetector fsd(p);
+  CellGrid g;
+  g.resize(3, 1);
+  auto set = [&](int c, float u, float f, float s, float d) { setCell(g, c, u, f, s, d); };
+  for (int i = 0; i < 30; ++i) {
+    for (const int c : {0, 2}) {
+      set(c, 0.02f, 0.98f, 0.0f, 0.0f);
+      fsd.observe(g, c);
+    }
+  }
+  int conv0 = 0;
+  for (int i = 0; i < 40; ++i) {  // cell 0 stands: static (before conversion) for 40 observations
+    set(0, 0.2f, 0.1f, 0.7f, 0.0f);
+    conv0 += fsd.observe(g, 0);
+  }
+  EXPECT_EQ(conv0, 36);  // from the 5th observation on
+  int conv2 = 0;
+  for (int i = 0; i < 6; ++i) {
+    set(2, 0.2f, 0.1f, 0.7f, 0.0f);
+    conv2 += fsd.observe(g, 2);
+  }
+  EXPECT_EQ(conv2, 2);
+}
+
 TEST(CellStateModel, FreeEvidenceIsBoundedByFreeMassMaxAndTheIsmWeight) {
   StateParams sp = DogmParams::defaults().state;
   ASSERT_DOUBLE_EQ(sp.free_mass_max, 1.0);  // default: eq. 7 as printed
@@ -653,6 +720,12 @@ TEST(Config, BadValuesAreRefusedNamingTheKey) {
   EXPECT_NE(errorOf("state: {free_mass_max: 1.5}").find("state.free_mass_max"), std::string::npos);
   EXPECT_NE(errorOf("state: {occupied_hold_s: -0.1}").find("state.occupied_hold_s"),
             std::string::npos);
+  EXPECT_NE(
+      errorOf("dynablox: {neighbour_static_cycles: 256}").find("dynablox.neighbour_static_cycles"),
+      std::string::npos);
+  EXPECT_NE(
+      errorOf("dynablox: {neighbour_radius_cells: 0}").find("dynablox.neighbour_radius_cells"),
+      std::string::npos);
   EXPECT_NE(errorOf("ism: {implicit_free_weight: -0.1}").find("ism.implicit_free_weight"),
             std::string::npos);
   EXPECT_NE(errorOf("dynablox: {t_static_cycles: 0}").find("dynablox.t_static_cycles"),

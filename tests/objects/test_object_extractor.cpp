@@ -20,7 +20,7 @@ struct Blob {
 };
 
 // A grid with the blobs' cells dynamic (P(dyn) = 0.9) and `per_cell` particles in each, velocity
-// (vx, vy) + N(0, 0.2) per axis, weights summing to the cell's P(dyn).
+// (vx, vy) + N(0, v_sigma = 0.2) per axis, weights summing to the cell's P(dyn).
 class Scene {
  public:
   Scene() {
@@ -32,12 +32,12 @@ class Scene {
     cells.resize(kCells, kCells);
   }
   void build(const std::vector<Blob>& blobs, std::int64_t t_us, std::int64_t birth_us,
-             unsigned seed = 7, int per_cell = 8) {
+             unsigned seed = 7, int per_cell = 8, double v_sigma = 0.2) {
     cells.fillUnknown();
     particles.resetIndex(kCells * kCells);
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> u(0.0, 1.0);
-    std::normal_distribution<double> nv(0.0, 0.2);
+    std::normal_distribution<double> nv(0.0, v_sigma);
     for (const Blob& b : blobs) {
       const int c0 = geom.colOf(b.cx - b.length / 2), c1 = geom.colOf(b.cx + b.length / 2 - 1e-9);
       const int r0 = geom.rowOf(b.cy - b.width / 2), r1 = geom.rowOf(b.cy + b.width / 2 - 1e-9);
@@ -178,6 +178,25 @@ TEST(ObjectExtractor, SlowAndStaticBlobsGiveNoObject) {
   EXPECT_EQ(ex.lastStats().clustered_particles, 0u);
 }
 
+TEST(ObjectExtractor, ClusterWhoseVelocitySpreadDwarfsItsSpeedIsDropped) {
+  // filter.max_velocity_spread_ratio: particles with random velocities left around a track (their
+  // spread 4 m/s per axis, mean 1 m/s) are no object; a pedestrian's coherent particles are.
+  const ObjectParams p = testParams();
+  ASSERT_DOUBLE_EQ(p.filter.max_velocity_spread_ratio, 3.0);
+  for (const double ratio : {3.0, 0.0}) {
+    ObjectParams q = p;
+    q.filter.max_velocity_spread_ratio = ratio;
+    ObjectExtractor ex(q);
+    Scene smear, ped;
+    smear.build({{5.0, 5.0, 2.0, 1.0, 1.0, 0.0}}, 1'000'000, 0, 11, 8, 4.0);
+    ped.build({{5.0, 5.0, 2.0, 1.0, 1.0, 0.0}}, 1'000'000, 0, 11, 8, 0.2);
+    const auto& smear_objs = ex.extract(smear.geom, smear.cells, smear.particles, 1'000'000);
+    EXPECT_EQ(smear_objs.size(), ratio > 0.0 ? 0u : 1u) << "ratio " << ratio;
+    EXPECT_EQ(ex.lastStats().dropped_incoherent, ratio > 0.0 ? 1u : 0u);
+    EXPECT_EQ(ex.extract(ped.geom, ped.cells, ped.particles, 2'000'000).size(), 1u);
+  }
+}
+
 TEST(ObjectExtractor, MotionProofReportsMovingBlobsAndHoldsBackOnesThatStayPut) {
   Scene s;
   const ObjectParams p = shippedParams();
@@ -238,6 +257,7 @@ TEST(ObjectParams, ShippedConfigLoadsAndBadValuesAreRefusedNamingTheKey) {
   refused("tracking: {gate_m: -1}", "tracking.gate_m");
   refused("tracking: {gate_m: abc}", "tracking.gate_m");
   refused("filter: {min_cels: 3}", "filter.min_cels");
+  refused("filter: {max_velocity_spread_ratio: -1}", "filter.max_velocity_spread_ratio");
   refused("foo: 1", "foo");
 }
 

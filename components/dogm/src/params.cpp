@@ -159,6 +159,8 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root) {
     m.get("t_free_cycles", p.dynablox.t_free_cycles);
     m.get("free_confidence", p.dynablox.free_confidence);
     m.get("birth_max_speed_mps", p.dynablox.birth_max_speed_mps);
+    m.get("neighbour_static_cycles", p.dynablox.neighbour_static_cycles);
+    m.get("neighbour_radius_cells", p.dynablox.neighbour_radius_cells);
     m.finish();
   }
   {
@@ -271,6 +273,12 @@ void DogmParams::validate() const {
   }
   requireRange("dynablox.free_confidence", dynablox.free_confidence, 0.0, 1.0, true);
   requireRange("dynablox.birth_max_speed_mps", dynablox.birth_max_speed_mps, 0.0, 1000.0, true);
+  if (dynablox.neighbour_static_cycles < 0 || dynablox.neighbour_static_cycles > 255) {
+    fail("dynablox.neighbour_static_cycles", "must be in [0, 255] (0 = off)");
+  }
+  if (dynablox.neighbour_radius_cells < 1 || dynablox.neighbour_radius_cells > 10) {
+    fail("dynablox.neighbour_radius_cells", "must be in [1, 10]");
+  }
   if (particles.max_particles < 1 || particles.max_particles > 50000000u) {
     fail("particles.max_particles", "must be in [1, 50000000]");
   }

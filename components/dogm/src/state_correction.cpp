@@ -66,6 +66,9 @@ bool FalseStaticDetector::observe(CellGrid& g, int c) const {
       g.p_static[c] = 0.0f;
       return true;
     }
+    if (p_.neighbour_static_cycles > 0 && g.static_run[c] >= p_.neighbour_static_cycles) {
+      clearNeighbourFreeHistory(g, c);
+    }
     return false;
   }
   if (latched) {  // dynamic or unknown while the object stays
@@ -75,6 +78,24 @@ bool FalseStaticDetector::observe(CellGrid& g, int c) const {
   g.static_run[c] = 0;
   if (cls == kD) g.free_run[c] = 0;
   return false;
+}
+
+void FalseStaticDetector::clearNeighbourFreeHistory(CellGrid& g, int c) const {
+  // Dynablox [28] removes the "ever-free" label around voxels occupied for longer than its burn-in
+  // time: the edge of a wall, a pole or a parked car flickers between free and static as the
+  // footprint moves with the range noise, and would otherwise be converted again and again.
+  const int w = g.width(), h = g.height();
+  const int col = c % w, row = c / w, r = p_.neighbour_radius_cells;
+  const int r0 = std::max(0, row - r), r1 = std::min(h - 1, row + r);
+  const int c0 = std::max(0, col - r), c1 = std::min(w - 1, col + r);
+  for (int y = r0; y <= r1; ++y) {
+    std::uint8_t* fr = g.free_run.data() + static_cast<std::size_t>(y) * w;
+    std::uint8_t* fb = g.free_before.data() + static_cast<std::size_t>(y) * w;
+    for (int x = c0; x <= c1; ++x) {
+      fr[x] = 0;
+      fb[x] = 0;
+    }
+  }
 }
 
 std::size_t FalseStaticDetector::apply(const MeasurementGrid& meas, CellGrid& grid,

@@ -153,7 +153,9 @@ const std::vector<ObjectState>& ObjectExtractor::extract(const GridGeometry& geo
       const double var = cl.wvv / cl.w - speed * speed;
       det.velocity_std_mps = std::sqrt(std::max(0.0, var) / 2.0);
       det.mean_p_dynamic = cl.sum_pd / static_cast<double>(det.cells);
-      if (det.velocity_std_mps > p_.filter.max_velocity_std_mps || det.mass < p_.filter.min_mass ||
+      const double ratio = p_.filter.max_velocity_spread_ratio;
+      if (det.velocity_std_mps > p_.filter.max_velocity_std_mps ||
+          (ratio > 0.0 && det.velocity_std_mps > ratio * speed) || det.mass < p_.filter.min_mass ||
           det.mean_p_dynamic < p_.filter.min_mean_p_dynamic) {
         ++stats_.dropped_incoherent;
         continue;

@@ -118,6 +118,7 @@ ObjectParams ObjectParams::fromYaml(const YAML::Node& root) {
     s.get("min_speed_mps", p.filter.min_speed_mps);
     s.get("max_length_m", p.filter.max_length_m);
     s.get("max_velocity_std_mps", p.filter.max_velocity_std_mps);
+    s.get("max_velocity_spread_ratio", p.filter.max_velocity_spread_ratio);
     s.get("min_mass", p.filter.min_mass);
     s.get("min_mean_p_dynamic", p.filter.min_mean_p_dynamic);
     s.finish();
@@ -174,6 +175,7 @@ void ObjectParams::validate() const {
   nonNegative("filter.min_speed_mps", filter.min_speed_mps);
   positive("filter.max_length_m", filter.max_length_m);
   positive("filter.max_velocity_std_mps", filter.max_velocity_std_mps);
+  nonNegative("filter.max_velocity_spread_ratio", filter.max_velocity_spread_ratio);
   nonNegative("filter.min_mass", filter.min_mass);
   unit("filter.min_mean_p_dynamic", filter.min_mean_p_dynamic);
   positive("score.age_tau_s", score.age_tau_s);

@@ -71,6 +71,12 @@ struct DynabloxParams {
   int t_free_cycles = 12;            ///< T_free (observations of the cell)
   double free_confidence = 0.95;     ///< P(free) that counts as high-confidence free space
   double birth_max_speed_mps = 2.0;  ///< speed bound of particles born in converted cells
+  /// Dynablox's "ever-free" rule [28]: a cell static for this many observed cycles (and not
+  /// converted) clears the free history of the cells within neighbour_radius_cells, so structure
+  /// that has been there all along cannot reveal its own edge as "appeared in free space".
+  /// 0 = off (the paper's rule as printed).
+  int neighbour_static_cycles = 0;
+  int neighbour_radius_cells = 1;  ///< Chebyshev radius of that neighbourhood
 };
 
 struct ParticleParams {

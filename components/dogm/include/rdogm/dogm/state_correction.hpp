@@ -45,6 +45,8 @@ class FalseStaticDetector {
                     std::vector<std::int32_t>* converted = nullptr) const;
 
  private:
+  /// free_run and free_before of every cell within neighbour_radius_cells of c set to 0.
+  void clearNeighbourFreeHistory(CellGrid& g, int c) const;
   DynabloxParams p_;
 };
 

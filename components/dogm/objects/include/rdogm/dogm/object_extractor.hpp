@@ -35,7 +35,8 @@ struct ExtractionStats {
   std::size_t dropped_small = 0;        ///< clusters below filter.min_cells / min_particles
   std::size_t dropped_slow = 0;         ///< clusters below filter.min_speed_mps
   std::size_t dropped_long = 0;         ///< clusters above filter.max_length_m
-  std::size_t dropped_incoherent = 0;   ///< clusters above filter.max_velocity_std_mps or below
+  std::size_t dropped_incoherent = 0;   ///< clusters above filter.max_velocity_std_mps or
+                                        ///< max_velocity_spread_ratio, or below
                                         ///< filter.min_mass / min_mean_p_dynamic
   std::size_t new_tracks = 0;           ///< objects that got a new id this frame
   std::size_t unproven = 0;             ///< clusters not reported: track too young to prove motion

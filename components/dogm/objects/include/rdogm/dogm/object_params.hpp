@@ -38,7 +38,11 @@ struct ObjectFilterParams {
   double min_speed_mps = 0.3;  ///< weighted mean particle speed of the cluster
   double max_length_m = 20.0;  ///< longer clusters are dropped (implausible)
   double max_velocity_std_mps =
-      1e9;                          ///< clusters with a wider particle velocity spread are dropped
+      1e9;  ///< clusters with a wider particle velocity spread are dropped
+  /// Clusters whose velocity spread exceeds this multiple of their mean speed are dropped: the
+  /// particles of a moving object agree on its motion; a smear of particles with random
+  /// velocities has a mean speed well below its spread. 0 = off.
+  double max_velocity_spread_ratio = 0.0;
   double min_mass = 0.0;            ///< summed particle weight of the cluster
   double min_mean_p_dynamic = 0.0;  ///< mean P(dyn) of the cluster's cells
 };
