@@ -33,7 +33,7 @@ score:                      # score = s·(1 − exp(−age/age_tau_s)) + (1 − 
 
 classes:                    # first matching rule wins (docs/objects.md); speed = track's smoothed speed
   pedestrian_max_speed_mps: 2.5     # 1. speed < this and length < pedestrian_max_length_m → pedestrian
-  pedestrian_max_length_m: 1.2
+  pedestrian_max_length_m: 3.0      #    (matched pedestrian clusters: median 1.6 m crossing, 2.6 m urban)
   group_max_speed_mps: 2.5          # 2. speed < this and length < group_max_length_m → pedestrian_group
   group_max_length_m: 30.0          #    (slow clusters are inflated by nearby false dynamic cells)
   large_min_length_m: 14.0          # 3. length >= this → large_vehicle (car clusters reach 5-25 m: smear)

@@ -233,8 +233,9 @@ TEST(ObjectClassRule, TypicalExtentsAndSpeeds) {
   EXPECT_EQ(classifyObject(2.2, 0.8, 12.0, c), ObjectClass::kTwoWheeler);
   EXPECT_EQ(classifyObject(0.5, 0.5, 1.3, c), ObjectClass::kPedestrian);
   EXPECT_EQ(classifyObject(0.8, 0.4, 1.0, c), ObjectClass::kPedestrian);
-  EXPECT_EQ(classifyObject(2.0, 1.5, 1.0, c), ObjectClass::kPedestrianGroup);
-  EXPECT_EQ(classifyObject(0.6, 2.0, 1.2, c), ObjectClass::kPedestrianGroup);  // width > length
+  EXPECT_EQ(classifyObject(2.6, 1.4, 1.5, c), ObjectClass::kPedestrian);  // median urban cluster
+  EXPECT_EQ(classifyObject(5.2, 2.6, 1.3, c), ObjectClass::kPedestrianGroup);  // median group
+  EXPECT_EQ(classifyObject(0.6, 3.2, 1.2, c), ObjectClass::kPedestrianGroup);  // width > length
   // Slow clusters inflated by neighbouring false dynamic cells stay pedestrian-like.
   EXPECT_EQ(classifyObject(7.0, 3.0, 1.4, c), ObjectClass::kPedestrianGroup);
   EXPECT_EQ(classifyObject(1.0, 0.6, 0.6, c), ObjectClass::kPedestrian);
