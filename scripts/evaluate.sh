@@ -4,12 +4,16 @@
 #
 #   scripts/evaluate.sh [OUT_DIR]        (default out/evaluation; binaries from $RDOGM_BIN or build/bin)
 #   SEED=1 DOC=docs/evaluation.md scripts/evaluate.sh
+#   SEEDS="1 2 3" scripts/evaluate.sh   (default: the crossing scenarios are also run with these
+#                                        seeds, simulation and filter, for a mean Table I; SEEDS=
+#                                        "" leaves it out)
 #   ASSEMBLE_ONLY=1 scripts/evaluate.sh OUT_DIR   (rewrite the document from existing runs)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="${RDOGM_BIN:-$here/build/bin}"
 out="${1:-$here/out/evaluation}"
 seed="${SEED:-1}"
+seeds="${SEEDS-1 2 3}"
 doc="${DOC:-$here/docs/evaluation.md}"
 for exe in dogm_sim dogm_eval; do
   [[ -x "$bin/$exe" ]] || { echo "evaluate.sh: $bin/$exe not found (build first, or set RDOGM_BIN)" >&2; exit 2; }
@@ -29,11 +33,28 @@ for s in "${scenarios[@]}"; do
       --details "${extra[@]}"
   done
 done
+for sd in $seeds; do  # Table I over several seeds (crossing scenarios only: seconds per run)
+  [[ -n "${ASSEMBLE_ONLY:-}" ]] && break
+  mkdir -p "$out/seeds"
+  for s in "${scenarios[@]:0:2}"; do
+    if [[ $sd == "$seed" ]]; then  # the main runs above are this seed
+      for m in "${modes[@]}"; do ln -sfn "../${s}_$m" "$out/seeds/${s}_${m}_$sd"; done
+      continue
+    fi
+    "$bin/dogm_sim" --scenario "$s" --sensors paper --seed "$sd" --out "$out/seeds/data_${s}_$sd" >/dev/null
+    for m in "${modes[@]}"; do
+      echo "evaluate.sh: $s / $m / seed $sd" >&2
+      "$bin/dogm_eval" --dataset "$out/seeds/data_${s}_$sd" --mode "$m" --seed "$sd" \
+        --out "$out/seeds/${s}_${m}_$sd" --quiet
+    done
+  done
+done
 rev="$(git -C "$here" rev-parse --short HEAD 2>/dev/null || echo unknown)"
 dirty="$(git -C "$here" status --porcelain -- components/dogm config 2>/dev/null | head -c1 | wc -c)"
-python3 - "$out" "$doc" "$rev" "$dirty" "$seed" <<'PY'
+python3 - "$out" "$doc" "$rev" "$dirty" "$seed" "$seeds" <<'PY'
 import json, sys, os, datetime
-out, doc, rev, dirty, seed = sys.argv[1:6]
+out, doc, rev, dirty, seed, seeds = sys.argv[1:7]
+seeds = seeds.split()
 S = ["crossing_vehicle", "crossing_pedestrian", "urban"]
 M = ["hsbof_rs", "radar_centric"]
 C = ["car", "large_vehicle", "two_wheeler", "pedestrian", "pedestrian_group"]
@@ -63,6 +84,19 @@ for s in S[:2]:
         t = met[(s, m)]["table1"]; p = paper1[s][m]
         w(f"| {s} | {label[m]} | {t['dx_m']:.2f} | {t['dv_mps']:.2f} | {100*t['recall']:.1f} | {100*t['precision']:.1f} | "
           f"{t['mean_particles']:.0f} | {p[0]} | {p[1]} | {p[2]} | {p[3]} | {p[4]} |")
+if seeds:
+    w(f"\nTable I over seeds {', '.join(seeds)} (simulation and filter seed; mean, and min–max over the seeds). "
+      "Single-seed numbers move by a few points, so this is the table to compare settings with:\n")
+    w("| scenario | method | Δx (m) | Δv (m/s) | recall (%) | precision (%) | N.P. |")
+    w("|---|---|---|---|---|---|---|")
+    for s in S[:2]:
+        for m in M:
+            ts = [json.load(open(os.path.join(out, "seeds", f"{s}_{m}_{sd}", "metrics.json")))["table1"] for sd in seeds]
+            def cell(k, scale=1.0, fmt=".2f"):
+                v = [scale * t[k] for t in ts]
+                return f"{sum(v)/len(v):{fmt}} ({min(v):{fmt}}–{max(v):{fmt}})"
+            w(f"| {s} | {label[m]} | {cell('dx_m')} | {cell('dv_mps')} | {cell('recall', 100, '.1f')} | "
+              f"{cell('precision', 100, '.1f')} | {cell('mean_particles', 1, '.0f')} |")
 w("\nTable I of the urban run (all classes, class-agnostic):\n")
 w("| method | Δx (m) | Δv (m/s) | recall (%) | precision (%) | N.P. |")
 w("|---|---|---|---|---|---|")
@@ -115,33 +149,53 @@ cv, cp, ur = met[("crossing_vehicle", "radar_centric")], met[("crossing_pedestri
 dcv, dcp, dur = dia[("crossing_vehicle", "radar_centric")], dia[("crossing_pedestrian", "radar_centric")], dia[("urban", "radar_centric")]
 def share(d, k): return 100.0 * d[k] / d["unmatched_predictions"] if d["unmatched_predictions"] else 0.0
 w("## What limits the numbers\n")
+import csv
+def ped_misses():
+    # Frames whose pedestrian had no prediction within 2 m, split by track time and by why.
+    d = os.path.join(out, "crossing_pedestrian_radar_centric")
+    gt = list(csv.DictReader(open(os.path.join(d, "gt_details.csv"))))
+    fr = {r["timestamp_us"]: r for r in csv.DictReader(open(os.path.join(d, "frame_details.csv")))}
+    if not gt: return 0, 0, 0, 0, 0
+    t0 = min(int(r["timestamp_us"]) for r in gt)
+    first = sum(1 for r in gt if int(r["timestamp_us"]) - t0 < 1_000_000)
+    miss = [r for r in gt if float(r["nearest_pred_m"]) > 2.0]
+    early = sum(1 for r in miss if int(r["timestamp_us"]) - t0 < 1_000_000)
+    late = [r for r in miss if int(r["timestamp_us"]) - t0 >= 1_000_000]
+    dropped = sum(1 for r in late if int(fr[r["timestamp_us"]]["dropped_incoherent"]) > 0)
+    return len(gt), first, early, dropped, len(late) - dropped
+n_gt, n_first, n_early, n_dropped, n_other = ped_misses()
 w(f"- **Precision: false dynamic cells still dominate.** Of the unmatched predictions, {share(dcv,'false_dynamic'):.0f} % "
   f"(crossing vehicle), {share(dcp,'false_dynamic'):.0f} % (crossing pedestrian) and {share(dur,'false_dynamic'):.0f} % (urban) have no "
   f"ground truth within 6 m; fragments are {share(dcv,'fragments'):.0f} / {share(dcp,'fragments'):.0f} / {share(dur,'fragments'):.0f} %. "
   "Until session 2 most of them were Radar-Dynablox conversions of wall-edge cells that flicker between free and static "
   "(the footprint's near edge moves with the range noise): with `dynablox.t_free_cycles` 4 and `free_confidence` 0.8, "
-  "243 false dynamic cells per frame lay on static structure in the standing-pedestrian scene, 0.9 with Radar-Dynablox off. "
-  "With the current 12 observations at 0.95 (docs/algorithm.md, choice 9) the crossing car's unmatched predictions fell "
-  "from 831 to about a quarter. What is left is mostly the particle smear around and behind moving objects (cells 0–4 m "
-  "outside the true box, with particles, no detection within 1 m in the last 0.5 s) and far specks; the extractor's "
-  "motion proof (docs/objects.md) removes most far ones, at the price of the first 0.5 s of every track.")
-w(f"- **Crossing pedestrian: the filter does not see the pedestrian.** Recall {100*cp['table1']['recall']:.1f} % "
-  "(target ≥ 85 %). Measured on its true box (session 2 diagnostics): the cells are *free* in 64 % of the frames, "
-  "dynamic in 3 %, with or without Radar-Dynablox. A pedestrian's occupied evidence per detection is only "
-  "f_d(0)·rcs' ≈ 0.4 · 0.45 ≈ 0.17 (eq. 6 is a density with peak 0.4 at σ_d = 1; eq. 11 puts its −6 dBsm at ≈ 0.45 of the "
-  "scan's RCS span), while a scan that misses it (p_detect 0.6–0.85 per radar) marks the same cells free with mass ≈ 1 "
-  "(eq. 7, implicit free space). Bounding the free evidence (`state.free_mass_max` 0.3) turns the cells *unknown* "
-  "(Yager's rule sends the free/occupied conflict there); with Dempster's rule as well (`state.conflict_to_unknown` 0) "
-  "the box is dynamic in 67 % of the frames and recall reaches ≈ 23 % at ≈ 40 % precision, but the crossing car loses "
-  "precision (0.75 → 0.69) — not yet a default.")
+  "243 false dynamic cells per frame lay on static structure in the standing-pedestrian scene. T_free 12 at 0.95 "
+  "(docs/algorithm.md, choice 9) cut the crossing car's unmatched predictions from 831 to about a quarter; in session 4 "
+  "the occupied hold brought a new kind back (ends of parked cars and walls next to the moving ego, converted because "
+  "held misses no longer broke their free runs), and the neighbour rule of Dynablox (a cell static for 10 cycles clears "
+  "the free history within 1 m) removed most of them: false dynamic objects per run, three seeds, 386 → 96 (car) and "
+  "430 → 87 (pedestrian). What is left on the crossing car is mostly particle smear around and behind the car (random "
+  "velocities, clusters 16–40 m long); the cluster filter on velocity spread / speed (docs/objects.md) drops most of it.")
+w(f"- **Crossing pedestrian** is found: recall {100*cp['table1']['recall']:.1f} % at precision "
+  f"{100*cp['table1']['precision']:.1f} %, Δv {cp['table1']['dv_mps']:.2f} m/s (targets ≥ 85 %, ≥ 60 %, ≤ 0.3 m/s; the paper "
+  "83 %, 36 %, 0.14). Until session 3 its recall was 0: five radars at 20 Hz measure a cell ~100 times a second, a "
+  "pedestrian gives about one detection per scan and radar, and every scan that missed it marked its cells free with "
+  "mass ≈ 1 against ≈ 0.17 occupied per hit (eqs. 6, 7, 12) — misses erased it. The occupied hold (`state.occupied_hold_s` "
+  "0.2 s, docs/algorithm.md 6) stops that; `filter.min_mean_p_dynamic` 0.60 keeps its small clusters (mean P(dyn) "
+  f"0.60–0.70). Of its {n_gt} ground-truth frames {n_gt - round(cp['table1']['recall'] * n_gt)} are missed: "
+  f"{n_early} of the {n_first} frames of the first second of its track (births, the particles' velocity lottery "
+  "— tangential birth speed uniform up to 30 m/s — and the 0.5 s motion proof), "
+  f"{n_dropped} later ones whose cluster failed a cluster filter (mostly mean P(dyn) < 0.60), {n_other} others "
+  "(no cluster, or a track re-opened and not yet proven). Δv is the velocity lottery again: the radial component is "
+  "measured, the tangential one (most of a crossing pedestrian's motion) is found only by resampling.")
 w(f"- **Crossing vehicle** reaches recall {100*cv['table1']['recall']:.1f} % (target 95 %), precision "
   f"{100*cv['table1']['precision']:.1f} % (target 80 %), Δx {cv['table1']['dx_m']:.2f} m, Δv {cv['table1']['dv_mps']:.2f} m/s, "
   f"{cv['table1']['mean_particles']:.0f} particles. Recall is lost in the first 0.5 s of each track (the motion proof: "
-  "with `report_unproven: true` recall is ≈ 97 % at ≈ 63 % precision); with `dynablox.t_free_cycles` 24 precision "
-  "is ≈ 81 % at recall ≈ 85 %. Single-seed results move by a few points with bit-level changes of the arithmetic, so "
-  "differences below ≈ 0.05 are not evidence. Its cluster is 5–25 m long: particles with wrong velocities smear it "
-  "along the track (`particles.velocity_noise_mps_per_sqrt_s` 1.0 and births with random tangential velocity), which "
-  "is also why `filter.max_length_m` must stay large.")
+  "with `report_unproven: true` recall is ≈ 97 % at ≈ 63 % precision, session 2). Single-seed results move by a few "
+  "points with bit-level changes of the arithmetic (see the three-seed table), so differences below ≈ 0.05 are not "
+  "evidence. Its cluster is 5–25 m long: particles with wrong velocities smear it along the track "
+  "(`particles.velocity_noise_mps_per_sqrt_s` 1.0 and births with random tangential velocity), which is also why "
+  "`filter.max_length_m` must stay large (20 m: recall 0.87 → 0.69).")
 hs_cv = met[("crossing_vehicle", "hsbof_rs")]["table1"]
 w(f"- **HSBOF-RS gap is larger than in the paper** (recall {100*hs_cv['recall']:.1f} % vs the paper's 61 %, "
   f"{hs_cv['mean_particles']:.0f} particles). Around the crossing car's centre the baseline grid is ≈ 80 % unknown, "
@@ -150,9 +204,13 @@ w(f"- **HSBOF-RS gap is larger than in the paper** (recall {100*hs_cv['recall']:
   "without range-rate sampling the newborn particles' random velocities get no weight, so hardly any cell ever has "
   "dynamic as its most probable state. The gap is real in direction (the paper: 61 % and 3 %), not tuned: the baseline "
   "runs the same config/dogm.yaml with `applyMode(hsbof_rs)`.")
-w("- **Urban / Table II**: AP is low because precision is low (AP's min_precision 0.1 floor zeroes classes whose "
-  "precision never exceeds 10 %) and because classes are confused (table above): slow objects are told apart by speed, "
-  "but car / large vehicle / two-wheeler extents from radar clusters overlap.")
+ur2 = ur["table2"]
+low = [c for c in C if ur2["recall"][c] < 0.1 or ur2["precision"][c] < 0.1]
+w("- **Urban / Table II**: AP is low because recall and precision are low — nuScenes AP counts only the part of the "
+  "precision/recall curve above 10 % of each, so a class that never gets there scores 0 (here: "
+  + ", ".join(f"{c} recall {100*ur2['recall'][c]:.1f} % / precision {100*ur2['precision'][c]:.1f} %" for c in low)
+  + ") — and because classes are confused (table above): slow objects are told apart by speed, but car / large "
+  "vehicle / two-wheeler extents from radar clusters overlap.")
 w("\n## Reproduce\n\n```\ncmake -S . -B build -DCMAKE_BUILD_TYPE=Release && cmake --build build -j2 --target dogm_sim dogm_eval\nscripts/evaluate.sh out/evaluation\n```\n")
 open(doc, "w").write("\n".join(L) + "\n")
 print(f"evaluate.sh: wrote {doc}", file=sys.stderr)
