@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #include "rdogm/dogm/object_classifier.hpp"
@@ -220,6 +222,92 @@ TEST(ObjectExtractor, MotionProofReportsMovingBlobsAndHoldsBackOnesThatStayPut) 
   EXPECT_EQ(reported_b, 0u);
   EXPECT_GE(reported_a, static_cast<std::size_t>(frames - young - 1));
   EXPECT_GT(unproven, 0u);
+}
+
+// Bit-equality of two doubles (== would also accept -0.0 vs 0.0).
+bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+void expectIdentical(const std::vector<ObjectState>& a, const std::vector<ObjectState>& b,
+                     int frame) {
+  ASSERT_EQ(a.size(), b.size()) << "frame " << frame;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].id, b[i].id) << "frame " << frame << " object " << i;
+    EXPECT_EQ(a[i].cls, b[i].cls) << "frame " << frame << " object " << i;
+    EXPECT_EQ(a[i].num_particles, b[i].num_particles) << "frame " << frame << " object " << i;
+    for (auto m : {&ObjectState::score, &ObjectState::x_m, &ObjectState::y_m, &ObjectState::vx_mps,
+                   &ObjectState::vy_mps, &ObjectState::length_m, &ObjectState::width_m,
+                   &ObjectState::yaw_rad, &ObjectState::age_s}) {
+      EXPECT_TRUE(sameBits(a[i].*m, b[i].*m)) << "frame " << frame << " object " << i;
+    }
+  }
+}
+
+// The node's split path (gather on the filter thread, finish on a worker; here every frame is
+// gathered before any is finished, into two alternating buffers, as a hand-off queue would) gives
+// bit-identical objects, details and stats to extract() over a moving scene with a time jump.
+TEST(ObjectExtractor, GatherThenFinishIsBitIdenticalToExtract) {
+  const ObjectParams p = shippedParams();
+  ObjectExtractor whole(p), split(p);
+  constexpr std::int64_t kDtUs = 50'000;
+  constexpr int kFrames = 30;
+  std::vector<std::int64_t> times;
+  for (int k = 0; k < kFrames; ++k) {
+    times.push_back(1'000'000 + k * kDtUs + (k >= 20 ? 3'000'000 : 0));  // coast gap at 20
+  }
+  std::vector<std::vector<ObjectState>> expected;
+  std::vector<std::vector<ObjectDetail>> expected_details;
+  std::vector<ExtractionStats> expected_stats;
+  std::vector<ExtractionInput> inputs(kFrames);
+  Scene s;
+  std::size_t total_objects = 0;
+  for (int k = 0; k < kFrames; ++k) {
+    const double t_s = (times[k] - 1'000'000) * 1e-6;
+    // A car, a pedestrian crossing it, a cyclist, and a static false patch claiming motion.
+    s.build({{-12.0 + 8.0 * t_s, 2.0, 4.0, 1.6, 8.0, 0.0},
+             {1.0, -6.0 + 1.4 * t_s, 0.6, 0.6, 0.0, 1.4},
+             {8.0 - 4.0 * t_s, -8.0 + 1.0 * t_s, 1.8, 0.6, -4.0, 1.0},
+             {10.0, 10.0, 2.0, 1.0, 5.0, 0.0}},
+            times[k], 1'000'000 + (k / 5) * 5 * kDtUs, 500 + k);
+    expected.push_back(whole.extract(s.geom, s.cells, s.particles, times[k]));
+    expected_details.push_back(whole.details());
+    expected_stats.push_back(whole.lastStats());
+    total_objects += expected.back().size();
+    split.gather(s.geom, s.cells, s.particles, times[k], inputs[k]);
+  }
+  std::size_t most = 0;
+  for (const auto& e : expected) most = std::max(most, e.size());
+  ASSERT_GE(total_objects, static_cast<std::size_t>(kFrames / 2));  // the scene has objects
+  ASSERT_GE(most, 2u);
+  ExtractionInput buffers[2];
+  for (int k = 0; k < kFrames; ++k) {
+    buffers[k % 2] = inputs[k];
+    const auto& objs = split.finish(buffers[k % 2]);
+    expectIdentical(expected[k], objs, k);
+    ASSERT_EQ(expected_details[k].size(), split.details().size());
+    for (std::size_t i = 0; i < objs.size(); ++i) {
+      const ObjectDetail &a = expected_details[k][i], &b = split.details()[i];
+      EXPECT_EQ(a.cells, b.cells);
+      EXPECT_TRUE(sameBits(a.mass, b.mass) && sameBits(a.mean_age_s, b.mean_age_s) &&
+                  sameBits(a.velocity_std_mps, b.velocity_std_mps) &&
+                  sameBits(a.mean_p_dynamic, b.mean_p_dynamic))
+          << "frame " << k << " object " << i;
+    }
+    const ExtractionStats &a = expected_stats[k], &b = split.lastStats();
+    EXPECT_EQ(a.dynamic_cells, b.dynamic_cells);
+    EXPECT_EQ(a.clustered_particles, b.clustered_particles);
+    EXPECT_EQ(a.clusters, b.clusters);
+    EXPECT_EQ(a.new_tracks, b.new_tracks);
+    EXPECT_EQ(a.unproven, b.unproven);
+    EXPECT_EQ(a.not_moving, b.not_moving);
+    EXPECT_EQ(a.dropped_small + a.dropped_slow + a.dropped_long + a.dropped_incoherent,
+              b.dropped_small + b.dropped_slow + b.dropped_long + b.dropped_incoherent);
+  }
+  // reset() forgets the tracks the same way on both paths.
+  whole.reset();
+  split.reset();
+  const auto& after_reset = whole.extract(s.geom, s.cells, s.particles, times.back() + kDtUs);
+  split.gather(s.geom, s.cells, s.particles, times.back() + kDtUs, buffers[0]);
+  expectIdentical(after_reset, split.finish(buffers[0]), kFrames);
 }
 
 TEST(ObjectClassRule, TypicalExtentsAndSpeeds) {

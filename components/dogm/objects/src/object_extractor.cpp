@@ -33,6 +33,19 @@ void ObjectExtractor::reset() {
   stats_ = ExtractionStats{};
 }
 
+void ExtractionInput::clear() {
+  timestamp_us = 0;
+  dynamic_cells = 0;
+  points.clear();
+  vx_mps.clear();
+  vy_mps.clear();
+  weight.clear();
+  birth_us.clear();
+  cell.clear();
+  cell_slot.clear();
+  cell_p_dynamic.clear();
+}
+
 const std::vector<ObjectState>& ObjectExtractor::extract(const DogmFilter& filter,
                                                          std::int64_t timestamp_us) {
   return extract(filter.geometry(), filter.cells(), filter.particles(), timestamp_us);
@@ -42,12 +55,21 @@ const std::vector<ObjectState>& ObjectExtractor::extract(const GridGeometry& geo
                                                          const CellGrid& cells,
                                                          const ParticleSet& particles,
                                                          std::int64_t timestamp_us) {
-  stats_ = ExtractionStats{};
-  points_.clear();
-  point_particle_.clear();
-  candidates_.clear();
-  cand_details_.clear();
+  gather(geom, cells, particles, timestamp_us, input_);
+  return finish(input_);
+}
 
+void ObjectExtractor::gather(const DogmFilter& filter, std::int64_t timestamp_us,
+                             ExtractionInput& out) const {
+  gather(filter.geometry(), filter.cells(), filter.particles(), timestamp_us, out);
+}
+
+void ObjectExtractor::gather(const GridGeometry& geom, const CellGrid& cells,
+                             const ParticleSet& particles, std::int64_t timestamp_us,
+                             ExtractionInput& out) const {
+  out.clear();
+  out.geometry = geom;
+  out.timestamp_us = timestamp_us;
   // 1. Particles of the dynamic cells (particles are sorted by cell).
   const std::size_t n = particles.size();
   const double min_speed2 = p_.cells.min_cell_speed_mps * p_.cells.min_cell_speed_mps;
@@ -63,19 +85,36 @@ const std::vector<ObjectState>& ObjectExtractor::extract(const GridGeometry& geo
       fast = particles.cellMeanVelocity(c, vx, vy) && vx * vx + vy * vy >= min_speed2;
     }
     if (dynamic && fast) {
-      ++stats_.dynamic_cells;
+      ++out.dynamic_cells;
+      const auto slot = static_cast<std::uint32_t>(out.cell_p_dynamic.size());
+      out.cell_p_dynamic.push_back(cells.p_dynamic[c]);
       for (std::size_t k = i; k < e; ++k) {
-        points_.push_back(cluster::Point2{particles.x_m[k], particles.y_m[k]});
-        point_particle_.push_back(static_cast<std::uint32_t>(k));
+        out.points.push_back(cluster::Point2{particles.x_m[k], particles.y_m[k]});
+        out.vx_mps.push_back(particles.vx_mps[k]);
+        out.vy_mps.push_back(particles.vy_mps[k]);
+        out.weight.push_back(particles.weight[k]);
+        out.birth_us.push_back(particles.birth_us[k]);
+        out.cell.push_back(particles.cell[k]);
+        out.cell_slot.push_back(slot);
       }
     }
     i = std::max(e, i + 1);
   }
-  stats_.clustered_particles = points_.size();
+}
 
-  if (points_.size() >= static_cast<std::size_t>(p_.cluster.min_cluster_size)) {
+const std::vector<ObjectState>& ObjectExtractor::finish(const ExtractionInput& in) {
+  const GridGeometry& geom = in.geometry;
+  const std::int64_t timestamp_us = in.timestamp_us;
+  const std::vector<cluster::Point2>& points = in.points;
+  stats_ = ExtractionStats{};
+  candidates_.clear();
+  cand_details_.clear();
+  stats_.dynamic_cells = in.dynamic_cells;
+  stats_.clustered_particles = points.size();
+
+  if (points.size() >= static_cast<std::size_t>(p_.cluster.min_cluster_size)) {
     // 2. HDBSCAN* over the particle positions.
-    const cluster::HdbscanResult res = cluster::hdbscan(points_, hp_);
+    const cluster::HdbscanResult res = cluster::hdbscan(points, hp_);
     stats_.clusters = static_cast<std::size_t>(res.num_clusters);
     if (clusters_.size() < stats_.clusters) clusters_.resize(stats_.clusters);
     for (std::size_t k = 0; k < stats_.clusters; ++k) {
@@ -86,26 +125,25 @@ const std::vector<ObjectState>& ObjectExtractor::extract(const GridGeometry& geo
       cl.cell_centres.clear();
     }
     // 3. Per cluster: weighted moments, cells.
-    for (std::size_t q = 0; q < points_.size(); ++q) {
-      const int lab = res.labels[q];
-      if (lab < 0 || res.probabilities[q] < p_.cluster.min_membership) continue;
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      const int lab = res.labels[k];
+      if (lab < 0 || res.probabilities[k] < p_.cluster.min_membership) continue;
       Cluster& cl = clusters_[static_cast<std::size_t>(lab)];
-      const std::uint32_t k = point_particle_[q];
       // A zero-weight particle still counts for the shape; a tiny floor keeps the mean defined.
-      const double w = std::max(static_cast<double>(particles.weight[k]), 1e-12);
+      const double w = std::max(static_cast<double>(in.weight[k]), 1e-12);
       cl.w += w;
-      cl.wx += w * particles.x_m[k];
-      cl.wy += w * particles.y_m[k];
-      cl.wvx += w * particles.vx_mps[k];
-      cl.wvy += w * particles.vy_mps[k];
-      cl.wvv += w * (static_cast<double>(particles.vx_mps[k]) * particles.vx_mps[k] +
-                     static_cast<double>(particles.vy_mps[k]) * particles.vy_mps[k]);
-      cl.wage_s += w * static_cast<double>(timestamp_us - particles.birth_us[k]) * kUsToS;
+      cl.wx += w * points[k].x;
+      cl.wy += w * points[k].y;
+      cl.wvx += w * in.vx_mps[k];
+      cl.wvy += w * in.vy_mps[k];
+      cl.wvv += w * (static_cast<double>(in.vx_mps[k]) * in.vx_mps[k] +
+                     static_cast<double>(in.vy_mps[k]) * in.vy_mps[k]);
+      cl.wage_s += w * static_cast<double>(timestamp_us - in.birth_us[k]) * kUsToS;
       ++cl.n;
-      const std::int32_t c = particles.cell[k];
+      const std::int32_t c = in.cell[k];
       if (c != cl.last_cell) {
         cl.last_cell = c;
-        cl.sum_pd += cells.p_dynamic[c];
+        cl.sum_pd += in.cell_p_dynamic[in.cell_slot[k]];
         double cx = 0.0, cy = 0.0;
         geom.cellCenter(c, cx, cy);
         cl.cell_centres.push_back(cluster::Point2{cx, cy});

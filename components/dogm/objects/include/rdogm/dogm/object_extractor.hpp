@@ -43,6 +43,26 @@ struct ExtractionStats {
   std::size_t not_moving = 0;           ///< clusters not reported: track centre did not move
 };
 
+/// What object extraction needs of one filter state, gathered by ObjectExtractor::gather(): the
+/// particles of the dynamic cells (in cell order, as in the ParticleSet), the P(dyn) of their
+/// cells, the grid geometry and the scan time. A plain copy, so that the rest of the extraction
+/// (ObjectExtractor::finish) can run on another thread while the filter goes on. Reuse one
+/// object across frames: clear() keeps the capacity.
+struct ExtractionInput {
+  GridGeometry geometry;
+  std::int64_t timestamp_us = 0;
+  std::size_t dynamic_cells = 0;  ///< cells gathered
+  // per gathered particle
+  std::vector<cluster::Point2> points;  ///< world position (x_m, y_m)
+  std::vector<float> vx_mps, vy_mps, weight;
+  std::vector<std::int64_t> birth_us;
+  std::vector<std::int32_t> cell;        ///< grid cell index
+  std::vector<std::uint32_t> cell_slot;  ///< index into cell_p_dynamic
+  // per gathered cell (ascending cell order)
+  std::vector<float> cell_p_dynamic;  ///< P(dyn) of the cell
+  void clear();
+};
+
 class ObjectExtractor {
  public:
   /// Throws ConfigError when params do not validate.
@@ -55,6 +75,16 @@ class ObjectExtractor {
   /// by cell (cellBegin/cellEnd valid) and sized for `geometry`.
   const std::vector<ObjectState>& extract(const GridGeometry& geometry, const CellGrid& cells,
                                           const ParticleSet& particles, std::int64_t timestamp_us);
+
+  /// The two halves of extract(): gather() copies what extraction needs of the filter state
+  /// into `out` (cheap; const, touches no track state, so it may run while another thread is in
+  /// finish() on this extractor); finish() runs the rest (HDBSCAN*, clusters, filters,
+  /// association). gather() + finish() give exactly the objects of extract() for the same
+  /// sequence of inputs.
+  void gather(const DogmFilter& filter, std::int64_t timestamp_us, ExtractionInput& out) const;
+  void gather(const GridGeometry& geometry, const CellGrid& cells, const ParticleSet& particles,
+              std::int64_t timestamp_us, ExtractionInput& out) const;
+  const std::vector<ObjectState>& finish(const ExtractionInput& in);
 
   const std::vector<ObjectState>& objects() const { return objects_; }
   const std::vector<ObjectDetail>& details() const { return details_; }
@@ -93,8 +123,7 @@ class ObjectExtractor {
   std::vector<ObjectDetail> cand_details_;
   ExtractionStats stats_;
   // scratch, reused every frame
-  std::vector<cluster::Point2> points_;
-  std::vector<std::uint32_t> point_particle_;
+  ExtractionInput input_;  ///< of extract()
   std::vector<Cluster> clusters_;
   std::vector<ObjectState> candidates_;
   std::vector<std::int64_t> cand_track_;
