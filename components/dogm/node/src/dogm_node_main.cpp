@@ -5,14 +5,26 @@
 // every process of the host) time of each stage, for dogm_wire_bench (docs/performance.md). Stage
 // order: taken, converted, updated, snapshot, grid_msg, grid_written, [occupancy_written when due],
 // extracted, objects_written.
+// Two threads: the main thread takes a scan, updates the filter, publishes the grid (and the
+// occupancy view when due) and hands a copy of what the object extraction needs
+// (ObjectExtractor::gather) to the extraction worker through a bounded queue; the worker extracts
+// (ObjectExtractor::finish) and publishes the objects and markers, in scan order. So the grid of a
+// scan does not wait for the previous scan's extraction. Lossless: when the worker is behind, the
+// main thread waits for a free slot (counted: "extraction waits" in the status line).
 // Thin node: it reads parameters, converts messages with rdogm_convert and calls the core.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
+#include <exception>
+#include <functional>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "nav_msgs/msg/OccupancyGridPubSubTypes.h"
@@ -26,8 +38,8 @@
 #include "rdogm/dogm/params.hpp"
 #include "rdogm_msgs/msg/DynamicGridPubSubTypes.h"
 #include "rdogm_msgs/msg/DynamicObjectArrayPubSubTypes.h"
-#include "visualization_msgs/msg/MarkerArrayPubSubTypes.h"
 #include "rdogm_msgs/msg/RadarScanPubSubTypes.h"
+#include "visualization_msgs/msg/MarkerArrayPubSubTypes.h"
 
 #ifndef RDOGM_CONFIG_DIR
 #define RDOGM_CONFIG_DIR "config"
@@ -42,12 +54,19 @@ int fail(const std::string& message) {
   return 2;
 }
 
-/// Counters of one log period and of the whole run.
+/// Counters of one log period and of the whole run (main thread).
 struct Stats {
-  std::uint64_t scans = 0, grids = 0, objects = 0, invalid_msgs = 0, skipped_backwards = 0, resets = 0,
-                rejected_detections = 0, decimated_detections = 0;
-  std::vector<double> cycle_ms;    ///< filter update + object extraction
-  std::vector<double> publish_ms;  ///< snapshot, conversions and writes of grid, views, objects
+  std::uint64_t scans = 0, grids = 0, invalid_msgs = 0, skipped_backwards = 0, resets = 0,
+                rejected_detections = 0, decimated_detections = 0, extraction_waits = 0;
+  std::vector<double> cycle_ms;    ///< filter update
+  std::vector<double> publish_ms;  ///< snapshot, conversions and writes of grid and views, gather
+};
+
+/// Counters of one log period (extraction worker).
+struct WorkerStats {
+  std::uint64_t frames = 0, objects = 0;
+  std::vector<double> extract_ms;  ///< ObjectExtractor::finish (HDBSCAN*, clusters, tracking)
+  std::vector<double> publish_ms;  ///< conversions and writes of objects and markers
 };
 
 std::int64_t steadyNs(Clock::time_point t) {
@@ -62,10 +81,17 @@ struct ScanTiming {
   std::size_t detections = 0, particles = 0;
 };
 
-/// Appends one CSV row per processed scan; the row of a scan is completed when its occupancy
-/// view was written (or the next scan arrives).
+/// Appends one CSV row per processed scan, in scan order. A row has two parts: the main thread's
+/// (completed when its occupancy view was written or the next scan arrives) and, for a scan whose
+/// objects are extracted, the worker's (extracted, objects_written; completed when the objects
+/// were written). The row is written when both are complete. The main thread writes its fields of
+/// current() without the lock (the worker reads a row only once the main part is closed, under the
+/// lock), the worker writes its fields through workerDone().
 class TimingLog {
  public:
+  /// More rows than can be open at once: the current one + one per hand-off queue slot.
+  static constexpr std::size_t kRing = 8;
+
   bool open(const std::string& path) {
     file_ = std::fopen(path.c_str(), "w");
     if (file_ == nullptr) return false;
@@ -79,30 +105,145 @@ class TimingLog {
     if (file_ != nullptr) std::fclose(file_);
   }
   bool enabled() const { return file_ != nullptr; }
-  ScanTiming& current() { return row_; }
+  /// The main thread's row (scan being processed).
+  ScanTiming& current() { return ring_[cur_ % kRing].t; }
+  /// Sequence number of current(), for workerDone().
+  std::uint64_t currentSeq() const { return cur_; }
   void begin(Clock::time_point taken) {
+    if (!enabled()) return;
     flush();
-    row_ = ScanTiming{};
-    row_.taken = steadyNs(taken);
-    pending_ = true;
+    std::lock_guard<std::mutex> lock(mutex_);
+    cur_ = next_++;
+    Row& r = ring_[cur_ % kRing];
+    r.t = ScanTiming{};
+    r.t.taken = steadyNs(taken);
+    r.main_open = true;
+    r.worker_open = false;
   }
+  /// The current row waits for the worker's part as well.
+  void expectWorker() {
+    if (!enabled()) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    ring_[cur_ % kRing].worker_open = true;
+  }
+  /// The worker's part of row `seq` (worker thread).
+  void workerDone(std::uint64_t seq, std::int64_t extracted, std::int64_t objects_written) {
+    if (!enabled()) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    Row& r = ring_[seq % kRing];
+    r.t.extracted = extracted;
+    r.t.objects_written = objects_written;
+    r.worker_open = false;
+    writeCompleteLocked();
+  }
+  /// Closes the main thread's part of the current row.
   void flush() {
-    if (file_ == nullptr || !pending_) return;
-    const ScanTiming& r = row_;
-    std::fprintf(file_, "%lld,%lld,%lld,%lld,%lld,%lld,%lld,%lld,%lld,%lld,%zu,%zu\n",
-                 static_cast<long long>(r.stamp_us), static_cast<long long>(r.taken),
-                 static_cast<long long>(r.converted), static_cast<long long>(r.updated),
-                 static_cast<long long>(r.extracted), static_cast<long long>(r.snapshot),
-                 static_cast<long long>(r.grid_msg), static_cast<long long>(r.grid_written),
-                 static_cast<long long>(r.objects_written),
-                 static_cast<long long>(r.occupancy_written), r.detections, r.particles);
-    pending_ = false;
+    if (!enabled()) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (next_ > cur_) ring_[cur_ % kRing].main_open = false;
+    writeCompleteLocked();
   }
 
  private:
+  struct Row {
+    ScanTiming t;
+    bool main_open = false, worker_open = false;
+  };
+  void writeCompleteLocked() {
+    while (written_ < next_) {
+      const Row& row = ring_[written_ % kRing];
+      // A full ring cannot happen (see kRing); if it did, the oldest row goes out as it is.
+      if ((row.main_open || row.worker_open) && next_ - written_ < kRing) break;
+      const ScanTiming& r = row.t;
+      std::fprintf(file_, "%lld,%lld,%lld,%lld,%lld,%lld,%lld,%lld,%lld,%lld,%zu,%zu\n",
+                   static_cast<long long>(r.stamp_us), static_cast<long long>(r.taken),
+                   static_cast<long long>(r.converted), static_cast<long long>(r.updated),
+                   static_cast<long long>(r.extracted), static_cast<long long>(r.snapshot),
+                   static_cast<long long>(r.grid_msg), static_cast<long long>(r.grid_written),
+                   static_cast<long long>(r.objects_written),
+                   static_cast<long long>(r.occupancy_written), r.detections, r.particles);
+      ++written_;
+    }
+  }
+
   std::FILE* file_ = nullptr;
-  ScanTiming row_;
-  bool pending_ = false;
+  std::mutex mutex_;
+  std::array<Row, kRing> ring_{};
+  std::uint64_t cur_ = 0;      ///< row of the main thread
+  std::uint64_t next_ = 0;     ///< rows begun
+  std::uint64_t written_ = 0;  ///< rows written (in order)
+};
+
+/// One scan's hand-off to the extraction worker.
+struct ExtractionJob {
+  rdogm::dogm::ExtractionInput input;
+  bool reset_before = false;     ///< the filter was reset (time jump): forget the tracks first
+  std::uint64_t timing_seq = 0;  ///< TimingLog row
+};
+
+/// A bounded queue of reusable ExtractionJob slots and the one thread that consumes them in order.
+/// The main thread fills acquire()'s slot and submit()s it; acquire() waits while every slot is
+/// taken (lossless). `process` runs on the worker thread, one job at a time, in submission order.
+class ExtractionWorker {
+ public:
+  ExtractionWorker(std::size_t capacity, std::function<void(ExtractionJob&)> process)
+      : slots_(capacity), process_(std::move(process)), thread_([this] { run(); }) {}
+  ~ExtractionWorker() { stop(); }
+  ExtractionWorker(const ExtractionWorker&) = delete;
+  ExtractionWorker& operator=(const ExtractionWorker&) = delete;
+
+  /// A free slot (waits for one if the worker is behind; `waited` tells whether it had to).
+  ExtractionJob& acquire(bool& waited) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    waited = count_ == slots_.size();
+    free_.wait(lock, [this] { return count_ < slots_.size(); });
+    return slots_[(head_ + count_) % slots_.size()];
+  }
+  /// Hands the slot of the last acquire() to the worker.
+  void submit() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++count_;
+    }
+    ready_.notify_one();
+  }
+  /// Processes the queued jobs, then joins the worker (idempotent).
+  void stop() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stopping_ = true;
+    }
+    ready_.notify_one();
+    if (thread_.joinable()) thread_.join();
+  }
+
+ private:
+  void run() {
+    for (;;) {
+      ExtractionJob* job = nullptr;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        ready_.wait(lock, [this] { return count_ > 0 || stopping_; });
+        if (count_ == 0) return;  // stopping and drained
+        job = &slots_[head_];
+      }
+      process_(*job);  // the slot stays taken while it is processed
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        head_ = (head_ + 1) % slots_.size();
+        --count_;
+      }
+      free_.notify_one();
+    }
+  }
+
+  std::vector<ExtractionJob> slots_;
+  std::function<void(ExtractionJob&)> process_;
+  std::mutex mutex_;
+  std::condition_variable ready_, free_;
+  std::size_t head_ = 0, count_ = 0;
+  bool stopping_ = false;
+  std::thread thread_;  // last: started once the rest is constructed
 };
 
 double median(std::vector<double> v) {
@@ -203,9 +344,44 @@ int main(int argc, char** argv) {
     rdogm::GridSnapshot snapshot;
     rdogm_msgs::msg::DynamicGrid grid_msg;
     nav_msgs::msg::OccupancyGrid occupancy_msg;
+    Stats period, total;
+    // The extraction worker: finish() on the gathered state, objects + markers out, its part of
+    // the timing row. Only it touches the extractor's tracks and the two writers.
+    std::mutex worker_stats_mutex;
+    WorkerStats worker_period;
     rdogm_msgs::msg::DynamicObjectArray objects_msg;
     visualization_msgs::msg::MarkerArray markers_msg;
-    Stats period, total;
+    auto extractAndPublish = [&](ExtractionJob& job) {
+      try {
+        if (job.reset_before) extractor.reset();
+        const std::int64_t stamp_us = job.input.timestamp_us;
+        const auto t_start = Clock::now();
+        const auto& objects = extractor.finish(job.input);
+        const auto t_extracted = Clock::now();
+        rdogm::convert::toMsg(objects, stamp_us, objects_msg);
+        while (!objects_writer.write(objects_msg) && objects_writer.matchedReaders() > 0) {
+        }
+        rdogm::convert::toMarkers(objects, stamp_us, markers_msg);
+        markers_writer.write(markers_msg);
+        const auto t_published = Clock::now();
+        timing.workerDone(job.timing_seq, steadyNs(t_extracted), steadyNs(t_published));
+        std::lock_guard<std::mutex> lock(worker_stats_mutex);
+        ++worker_period.frames;
+        worker_period.objects += objects.size();
+        worker_period.extract_ms.push_back(
+            std::chrono::duration<double, std::milli>(t_extracted - t_start).count());
+        worker_period.publish_ms.push_back(
+            std::chrono::duration<double, std::milli>(t_published - t_extracted).count());
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "dogm_node: object extraction failed: %s\n", e.what());
+        rdogm::dds::requestShutdown();
+      }
+    };
+    // Two slots: one being extracted, one waiting, while the main thread updates the next scan.
+    constexpr std::size_t kExtractionQueue = 2;
+    static_assert(kExtractionQueue + 1 < TimingLog::kRing, "timing rows would be overwritten");
+    ExtractionWorker worker(kExtractionQueue, extractAndPublish);
+    bool reset_pending = false;  // the next job forgets the tracks first
     auto next_log = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                        std::chrono::duration<double>(log_period_s));
     auto next_occupancy = Clock::now();
@@ -257,7 +433,7 @@ int main(int argc, char** argv) {
       }
       if (r.status == rdogm::dogm::UpdateStatus::kResetTimeJump) {
         ++period.resets;
-        extractor.reset();
+        reset_pending = true;  // the worker resets the extractor in scan order
         std::fprintf(stderr, "dogm_node: %s\n", r.message.c_str());
       }
       const auto t_updated = Clock::now();
@@ -278,27 +454,23 @@ int main(int argc, char** argv) {
       // The occupancy view is a view of the same grid: out before the objects as well.
       occupancy_pending = true;
       publishOccupancyIfDue(t_grid_written);
-      // The objects of the same time; consumers pair them with the grid by timestamp (the two
-      // topics may arrive in either order).
-      const auto t_extract_start = Clock::now();
-      const auto& objects = extractor.extract(filter, scan.timestamp_us);
-      const auto t_extracted = Clock::now();
-      if (timing.enabled()) tm.extracted = steadyNs(t_extracted);
-      period.cycle_ms.push_back(std::chrono::duration<double, std::milli>(
-                                    (t_updated - t0) + (t_extracted - t_extract_start))
-                                    .count());
-      rdogm::convert::toMsg(objects, scan.timestamp_us, objects_msg);
-      while (!objects_writer.write(objects_msg) && objects_writer.matchedReaders() > 0) {
-      }
-      rdogm::convert::toMarkers(objects, scan.timestamp_us, markers_msg);
-      markers_writer.write(markers_msg);
-      const auto t_published = Clock::now();
-      if (timing.enabled()) tm.objects_written = steadyNs(t_published);
-      period.publish_ms.push_back(std::chrono::duration<double, std::milli>(
-                                      (t_extract_start - t_updated) + (t_published - t_extracted))
-                                      .count());
+      // The objects of the same time, from the worker; consumers pair them with the grid by
+      // timestamp (the two topics may arrive in either order). The filter state must not change
+      // before the gather: it is done here, before the next update.
+      bool waited = false;
+      ExtractionJob& job = worker.acquire(waited);
+      if (waited) ++period.extraction_waits;
+      extractor.gather(filter, scan.timestamp_us, job.input);
+      job.reset_before = reset_pending;
+      reset_pending = false;
+      job.timing_seq = timing.currentSeq();
+      timing.expectWorker();
+      worker.submit();
+      const auto t_handed = Clock::now();
+      period.cycle_ms.push_back(std::chrono::duration<double, std::milli>(t_updated - t0).count());
+      period.publish_ms.push_back(
+          std::chrono::duration<double, std::milli>(t_handed - t_updated).count());
       ++period.grids;
-      period.objects += objects.size();
     };
 
     while (!rdogm::dds::shutdownRequested()) {
@@ -308,23 +480,34 @@ int main(int argc, char** argv) {
       const auto now = Clock::now();
       publishOccupancyIfDue(now);
       if (now >= next_log) {
-        std::fprintf(stderr,
-                     "dogm_node: %.1f scans/s, cycle median %.2f ms, publish median %.2f ms, "
-                     "particles %zu, objects %.1f, "
-                     "grids %llu, "
-                     "skipped %llu, resets %llu, refused msgs %llu, non-finite detections %llu, "
-                     "decimated %llu\n",
-                     static_cast<double>(period.scans) / log_period_s, median(period.cycle_ms),
-                     median(period.publish_ms), filter.numParticles(),
-                     period.grids ? static_cast<double>(period.objects) / period.grids : 0.0,
-                     static_cast<unsigned long long>(period.grids),
-                     static_cast<unsigned long long>(period.skipped_backwards),
-                     static_cast<unsigned long long>(period.resets),
-                     static_cast<unsigned long long>(period.invalid_msgs),
-                     static_cast<unsigned long long>(period.rejected_detections),
-                     static_cast<unsigned long long>(period.decimated_detections));
+        WorkerStats w;
+        {
+          std::lock_guard<std::mutex> lock(worker_stats_mutex);
+          std::swap(w, worker_period);
+        }
+        // cycle = filter update (main thread); extraction and the objects' publication run on
+        // the worker; waits = scans whose hand-off waited for the worker.
+        std::fprintf(
+            stderr,
+            "dogm_node: %.1f scans/s, cycle median %.2f ms, publish median %.2f ms, "
+            "extraction median %.2f ms, objects publish median %.2f ms, "
+            "extraction waits %llu, particles %zu, objects %.1f, "
+            "grids %llu, "
+            "skipped %llu, resets %llu, refused msgs %llu, non-finite detections %llu, "
+            "decimated %llu\n",
+            static_cast<double>(period.scans) / log_period_s, median(period.cycle_ms),
+            median(period.publish_ms), median(w.extract_ms), median(w.publish_ms),
+            static_cast<unsigned long long>(period.extraction_waits), filter.numParticles(),
+            w.frames ? static_cast<double>(w.objects) / static_cast<double>(w.frames) : 0.0,
+            static_cast<unsigned long long>(period.grids),
+            static_cast<unsigned long long>(period.skipped_backwards),
+            static_cast<unsigned long long>(period.resets),
+            static_cast<unsigned long long>(period.invalid_msgs),
+            static_cast<unsigned long long>(period.rejected_detections),
+            static_cast<unsigned long long>(period.decimated_detections));
         total.scans += period.scans;
         total.grids += period.grids;
+        total.extraction_waits += period.extraction_waits;
         period = Stats{};
         next_log = now + std::chrono::duration_cast<Clock::duration>(
                              std::chrono::duration<double>(log_period_s));
@@ -340,13 +523,16 @@ int main(int argc, char** argv) {
       occupancy_writer->write(occupancy_msg);
     }
     timing.flush();
+    worker.stop();  // the queued scans' objects go out, in order
     grid_writer.waitForAcknowledgments(std::chrono::seconds(5));
     objects_writer.waitForAcknowledgments(std::chrono::seconds(5));
     total.scans += period.scans;
     total.grids += period.grids;
-    std::fprintf(stderr, "dogm_node: stopped: %llu scans, %llu grids\n",
+    total.extraction_waits += period.extraction_waits;
+    std::fprintf(stderr, "dogm_node: stopped: %llu scans, %llu grids, extraction waits %llu\n",
                  static_cast<unsigned long long>(total.scans),
-                 static_cast<unsigned long long>(total.grids));
+                 static_cast<unsigned long long>(total.grids),
+                 static_cast<unsigned long long>(total.extraction_waits));
     return 0;
   } catch (const std::exception& e) {
     return fail(e.what());
