@@ -352,6 +352,7 @@ int main(int argc, char** argv) {
     rdogm_msgs::msg::DynamicObjectArray objects_msg;
     visualization_msgs::msg::MarkerArray markers_msg;
     auto extractAndPublish = [&](ExtractionJob& job) {
+      bool timed = false;
       try {
         if (job.reset_before) extractor.reset();
         const std::int64_t stamp_us = job.input.timestamp_us;
@@ -365,6 +366,7 @@ int main(int argc, char** argv) {
         markers_writer.write(markers_msg);
         const auto t_published = Clock::now();
         timing.workerDone(job.timing_seq, steadyNs(t_extracted), steadyNs(t_published));
+        timed = true;
         std::lock_guard<std::mutex> lock(worker_stats_mutex);
         ++worker_period.frames;
         worker_period.objects += objects.size();
@@ -374,6 +376,7 @@ int main(int argc, char** argv) {
             std::chrono::duration<double, std::milli>(t_published - t_extracted).count());
       } catch (const std::exception& e) {
         std::fprintf(stderr, "dogm_node: object extraction failed: %s\n", e.what());
+        if (!timed) timing.workerDone(job.timing_seq, 0, 0);  // the later rows still go out
         rdogm::dds::requestShutdown();
       }
     };
