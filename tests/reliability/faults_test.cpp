@@ -309,10 +309,15 @@ TEST_F(Faults, BridgeFasterThanASlowNodeLosesNothingAndMemoryStaysBounded) {
       start({"dogm_bridge", "--dataset", ds.string(), "--sequence", "sequence_1", "--rate", "0",
              "--wait-readers", "1", "--match-timeout", "60", "--domain", domain_},
             "bridge.log");
-  // Sample the node's resident memory while the bridge pushes as fast as flow control lets it.
+  // Sample the node's resident memory while the bridge pushes as fast as flow control lets it:
+  // from its first published scan on (before that the node may still be starting on a loaded
+  // machine: an early sample of 100 MB against the 215 MB it holds once grids flow was seen).
   std::vector<long> rss;
+  bool publishing = false;
   while (running(bridge)) {
-    const long kb = rssKb(n, "VmRSS");
+    if (!publishing)
+      publishing = log("bridge.log").find("dogm_bridge: scans ") != std::string::npos;
+    const long kb = publishing ? rssKb(n, "VmRSS") : 0;
     if (kb > 0) rss.push_back(kb);
     std::this_thread::sleep_for(100ms);
   }
