@@ -26,6 +26,9 @@ filter:
   min_mass: 6.0             # summed particle weight (≈ 8 cells at P(dyn) 0.75): drops false dynamic specks
   min_mean_p_dynamic: 0.60  # mean P(dyn) of the cluster's cells (the pedestrian's clusters: 0.60-0.70)
 
+velocity:
+  min_particle_age_s: 0.5   # object velocity from particles at least this old (newborn: untested birth draws); 0 = all
+
 score:                      # score = s·(1 − exp(−age/age_tau_s)) + (1 − s)·(1 − exp(−mass/mass_tau))
   age_tau_s: 0.5            # weighted mean particle age
   mass_tau: 20.0            # summed particle weight (sum of the cells' P(dyn))

@@ -137,14 +137,15 @@ TEST_F(DogmEvalTool, MetricsJsonHasExactlyTheSchemaKeysAndFractionsInUnitRange) 
   }
 }
 
-// Measured (docs/evaluation.md): recall ≈ 0.90, precision ≈ 0.48, Δx ≈ 0.6 m, Δv ≈ 0.5 m/s,
-// ≈ 5 300 particles. Asserted with margin below what it reliably does.
+// Measured on this seed (docs/evaluation.md): recall 0.884, precision 0.861, Δx 0.68 m,
+// Δv 0.42 m/s (0.52 before the object velocity came from tested particles only), 4 600 particles.
+// Asserted with margin below what it does; issue 5's targets are Δx <= 1 m, Δv <= 0.5 m/s.
 TEST_F(DogmEvalTool, CrossingVehicleRadarCentricTableOne) {
   const nlohmann::json t1 = readJson(root_ / "rc" / "metrics.json")["table1"];
   EXPECT_GE(t1["recall"].get<double>(), 0.85);
-  EXPECT_GE(t1["precision"].get<double>(), 0.35);
+  EXPECT_GE(t1["precision"].get<double>(), 0.75);
   EXPECT_LE(t1["dx_m"].get<double>(), 1.0);
-  EXPECT_LE(t1["dv_mps"].get<double>(), 1.0);
+  EXPECT_LE(t1["dv_mps"].get<double>(), 0.5);
   EXPECT_LE(t1["mean_particles"].get<double>(), 10000.0);
   EXPECT_GT(t1["mean_particles"].get<double>(), 0.0);
 }

@@ -199,6 +199,41 @@ TEST(ObjectExtractor, ClusterWhoseVelocitySpreadDwarfsItsSpeedIsDropped) {
   }
 }
 
+TEST(ObjectExtractor, VelocityComesFromParticlesOldEnoughToHaveBeenTested) {
+  // velocity.min_particle_age_s: newborn particles carry a tangential velocity drawn from the
+  // birth prior; the object's velocity is the mean of the particles that survived some cycles.
+  // A car at (8, 0) m/s, 1 s old particles; as many newborn ones at (8, 10) m/s in its cells.
+  const std::int64_t t = 1'000'000;
+  for (const double min_age : {0.5, 0.0}) {
+    ObjectParams p = testParams();
+    p.velocity.min_particle_age_s = min_age;
+    Scene s;
+    s.build({{3.0, 3.0, 4.0, 1.6, 8.0, 0.0}}, t, 0);
+    const std::size_t n_old = s.particles.size();
+    for (std::size_t k = 0; k < n_old; ++k) {
+      s.particles.push(s.particles.x_m[k], s.particles.y_m[k], 8.0f, 10.0f, s.particles.weight[k],
+                       t, s.particles.cell[k]);
+    }
+    s.particles.sortByCell();
+    ObjectExtractor ex(p);
+    const auto& objs = ex.extract(s.geom, s.cells, s.particles, t);
+    ASSERT_EQ(objs.size(), 1u) << "min age " << min_age;
+    EXPECT_NEAR(objs[0].vx_mps, 8.0, 0.1);
+    // Old particles only: 0 (their N(0, 0.2) noise); all: the mean of 0 and 10 with equal weights.
+    EXPECT_NEAR(objs[0].vy_mps, min_age > 0.0 ? 0.0 : 5.0, 0.1) << "min age " << min_age;
+  }
+  // Only newborn particles: the velocity falls back to all of them (the object is not lost).
+  ObjectParams p = testParams();
+  ASSERT_DOUBLE_EQ(p.velocity.min_particle_age_s, 0.5);
+  Scene young;
+  young.build({{3.0, 3.0, 4.0, 1.6, 8.0, 0.0}}, t, t);
+  ObjectExtractor ex(p);
+  const auto& objs = ex.extract(young.geom, young.cells, young.particles, t);
+  ASSERT_EQ(objs.size(), 1u);
+  EXPECT_NEAR(objs[0].vx_mps, 8.0, 0.1);
+  EXPECT_NEAR(objs[0].vy_mps, 0.0, 0.1);
+}
+
 TEST(ObjectExtractor, MotionProofReportsMovingBlobsAndHoldsBackOnesThatStayPut) {
   Scene s;
   const ObjectParams p = shippedParams();
@@ -347,6 +382,8 @@ TEST(ObjectParams, ShippedConfigLoadsAndBadValuesAreRefusedNamingTheKey) {
   refused("tracking: {gate_m: abc}", "tracking.gate_m");
   refused("filter: {min_cels: 3}", "filter.min_cels");
   refused("filter: {max_velocity_spread_ratio: -1}", "filter.max_velocity_spread_ratio");
+  refused("velocity: {min_particle_age_s: -0.1}", "velocity.min_particle_age_s");
+  refused("velocity: {min_age: 1}", "velocity.min_age");
   refused("foo: 1", "foo");
 }
 

@@ -120,6 +120,7 @@ const std::vector<ObjectState>& ObjectExtractor::finish(const ExtractionInput& i
     for (std::size_t k = 0; k < stats_.clusters; ++k) {
       Cluster& cl = clusters_[k];
       cl.w = cl.wx = cl.wy = cl.wvx = cl.wvy = cl.wvv = cl.wage_s = cl.sum_pd = 0.0;
+      cl.mw = cl.mwvx = cl.mwvy = 0.0;
       cl.n = 0;
       cl.last_cell = -1;
       cl.cell_centres.clear();
@@ -138,7 +139,13 @@ const std::vector<ObjectState>& ObjectExtractor::finish(const ExtractionInput& i
       cl.wvy += w * in.vy_mps[k];
       cl.wvv += w * (static_cast<double>(in.vx_mps[k]) * in.vx_mps[k] +
                      static_cast<double>(in.vy_mps[k]) * in.vy_mps[k]);
-      cl.wage_s += w * static_cast<double>(timestamp_us - in.birth_us[k]) * kUsToS;
+      const double age_s = static_cast<double>(timestamp_us - in.birth_us[k]) * kUsToS;
+      cl.wage_s += w * age_s;
+      if (age_s >= p_.velocity.min_particle_age_s) {
+        cl.mw += w;
+        cl.mwvx += w * in.vx_mps[k];
+        cl.mwvy += w * in.vy_mps[k];
+      }
       ++cl.n;
       const std::int32_t c = in.cell[k];
       if (c != cl.last_cell) {
@@ -169,8 +176,10 @@ const std::vector<ObjectState>& ObjectExtractor::finish(const ExtractionInput& i
         continue;
       }
       ObjectState o;
-      o.vx_mps = cl.wvx / cl.w;
-      o.vy_mps = cl.wvy / cl.w;
+      // Velocity from the particles old enough to have been tested (all when none is).
+      const bool mature = cl.mw > 0.0;
+      o.vx_mps = mature ? cl.mwvx / cl.mw : cl.wvx / cl.w;
+      o.vy_mps = mature ? cl.mwvy / cl.mw : cl.wvy / cl.w;
       const double speed = std::hypot(o.vx_mps, o.vy_mps);
       if (speed < p_.filter.min_speed_mps) {
         ++stats_.dropped_slow;
@@ -188,7 +197,10 @@ const std::vector<ObjectState>& ObjectExtractor::finish(const ExtractionInput& i
       det.cells = static_cast<std::uint32_t>(cl.cell_centres.size());
       det.mass = cl.w;
       det.mean_age_s = std::max(0.0, cl.wage_s / cl.w);
-      const double var = cl.wvv / cl.w - speed * speed;
+      // Spread of all particles around their own mean (the smear test looks at every particle).
+      const double all_vx = cl.wvx / cl.w, all_vy = cl.wvy / cl.w;
+      const double all_speed = std::hypot(all_vx, all_vy);
+      const double var = cl.wvv / cl.w - all_speed * all_speed;
       det.velocity_std_mps = std::sqrt(std::max(0.0, var) / 2.0);
       det.mean_p_dynamic = cl.sum_pd / static_cast<double>(det.cells);
       const double ratio = p_.filter.max_velocity_spread_ratio;

@@ -124,6 +124,11 @@ ObjectParams ObjectParams::fromYaml(const YAML::Node& root) {
     s.finish();
   }
   {
+    Section s(r.sub("velocity"), "velocity");
+    s.get("min_particle_age_s", p.velocity.min_particle_age_s);
+    s.finish();
+  }
+  {
     Section s(r.sub("score"), "score");
     s.get("age_tau_s", p.score.age_tau_s);
     s.get("mass_tau", p.score.mass_tau);
@@ -178,6 +183,7 @@ void ObjectParams::validate() const {
   nonNegative("filter.max_velocity_spread_ratio", filter.max_velocity_spread_ratio);
   nonNegative("filter.min_mass", filter.min_mass);
   unit("filter.min_mean_p_dynamic", filter.min_mean_p_dynamic);
+  nonNegative("velocity.min_particle_age_s", velocity.min_particle_age_s);
   positive("score.age_tau_s", score.age_tau_s);
   positive("score.mass_tau", score.mass_tau);
   unit("score.age_share", score.age_share);

@@ -96,6 +96,7 @@ class ObjectExtractor {
  private:
   struct Cluster {
     double w = 0.0, wx = 0.0, wy = 0.0, wvx = 0.0, wvy = 0.0, wvv = 0.0, wage_s = 0.0;
+    double mw = 0.0, mwvx = 0.0, mwvy = 0.0;  ///< particles old enough for the velocity
     double sum_pd = 0.0;
     std::uint32_t n = 0;
     std::int32_t last_cell = -1;

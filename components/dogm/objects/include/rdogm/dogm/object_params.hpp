@@ -47,6 +47,13 @@ struct ObjectFilterParams {
   double min_mean_p_dynamic = 0.0;  ///< mean P(dyn) of the cluster's cells
 };
 
+/// The object's velocity: weighted mean velocity of the cluster's particles at least
+/// min_particle_age_s old (all particles when none is). A newborn particle's tangential velocity
+/// is a draw from the birth prior, not yet tested by a prediction and a weight update.
+struct ObjectVelocityParams {
+  double min_particle_age_s = 0.0;  ///< 0 = every particle of the cluster
+};
+
 /// Confidence (score) from particle age and weight, see docs/objects.md:
 /// score = age_share · (1 − exp(−age / age_tau_s)) + (1 − age_share) · (1 − exp(−mass / mass_tau)).
 struct ObjectScoreParams {
@@ -93,6 +100,7 @@ struct ObjectParams {
   ObjectCellParams cells;
   ObjectClusterParams cluster;
   ObjectFilterParams filter;
+  ObjectVelocityParams velocity;
   ObjectScoreParams score;
   ObjectClassParams classes;
   ObjectTrackingParams tracking;
