@@ -22,7 +22,7 @@ filter:
   min_speed_mps: 0.5        # weighted mean particle speed of a cluster (paper Fig. 4: 0.5 m/s)
   max_length_m: 100.0       # longer clusters are dropped (the crossing car's particle smear reaches 25 m)
   max_velocity_std_mps: 1000.0  # particle velocity spread (RMS per axis); not selective in the simulation
-  max_velocity_spread_ratio: 3.0  # drop clusters whose velocity spread > this × mean speed (incoherent smear); 0 = off
+  max_velocity_spread_ratio: 1.0  # drop clusters whose velocity spread > this × speed (both over the tested particles of the velocity); 0 = off
   min_mass: 6.0             # summed particle weight (≈ 8 cells at P(dyn) 0.75): drops false dynamic specks
   min_mean_p_dynamic: 0.60  # mean P(dyn) of the cluster's cells (the pedestrian's clusters: 0.60-0.70)
 

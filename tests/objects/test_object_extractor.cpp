@@ -182,10 +182,11 @@ TEST(ObjectExtractor, SlowAndStaticBlobsGiveNoObject) {
 
 TEST(ObjectExtractor, ClusterWhoseVelocitySpreadDwarfsItsSpeedIsDropped) {
   // filter.max_velocity_spread_ratio: particles with random velocities left around a track (their
-  // spread 4 m/s per axis, mean 1 m/s) are no object; a pedestrian's coherent particles are.
+  // spread 4 m/s per axis, mean 1 m/s) are no object; a pedestrian's coherent particles (spread
+  // 0.2 m/s) are. Particles 1 s old: tested, so the test applies.
   const ObjectParams p = testParams();
-  ASSERT_DOUBLE_EQ(p.filter.max_velocity_spread_ratio, 3.0);
-  for (const double ratio : {3.0, 0.0}) {
+  ASSERT_DOUBLE_EQ(p.filter.max_velocity_spread_ratio, 1.0);
+  for (const double ratio : {1.0, 0.0}) {
     ObjectParams q = p;
     q.filter.max_velocity_spread_ratio = ratio;
     ObjectExtractor ex(q);
@@ -197,6 +198,14 @@ TEST(ObjectExtractor, ClusterWhoseVelocitySpreadDwarfsItsSpeedIsDropped) {
     EXPECT_EQ(ex.lastStats().dropped_incoherent, ratio > 0.0 ? 1u : 0u);
     EXPECT_EQ(ex.extract(ped.geom, ped.cells, ped.particles, 2'000'000).size(), 1u);
   }
+  // The same smear born in this scan: no particle has been tested yet, the spread is the birth
+  // prior's, and the cluster is not judged by it (it becomes an object; the motion proof and
+  // the other filters remain).
+  ObjectExtractor ex(p);
+  Scene young;
+  young.build({{5.0, 5.0, 2.0, 1.0, 1.0, 0.0}}, 1'000'000, 1'000'000, 11, 8, 4.0);
+  EXPECT_EQ(ex.extract(young.geom, young.cells, young.particles, 1'000'000).size(), 1u);
+  EXPECT_EQ(ex.lastStats().dropped_incoherent, 0u);
 }
 
 TEST(ObjectExtractor, VelocityComesFromParticlesOldEnoughToHaveBeenTested) {

@@ -120,7 +120,7 @@ const std::vector<ObjectState>& ObjectExtractor::finish(const ExtractionInput& i
     for (std::size_t k = 0; k < stats_.clusters; ++k) {
       Cluster& cl = clusters_[k];
       cl.w = cl.wx = cl.wy = cl.wvx = cl.wvy = cl.wvv = cl.wage_s = cl.sum_pd = 0.0;
-      cl.mw = cl.mwvx = cl.mwvy = 0.0;
+      cl.mw = cl.mwvx = cl.mwvy = cl.mwvv = 0.0;
       cl.n = 0;
       cl.last_cell = -1;
       cl.cell_centres.clear();
@@ -145,6 +145,8 @@ const std::vector<ObjectState>& ObjectExtractor::finish(const ExtractionInput& i
         cl.mw += w;
         cl.mwvx += w * in.vx_mps[k];
         cl.mwvy += w * in.vy_mps[k];
+        cl.mwvv += w * (static_cast<double>(in.vx_mps[k]) * in.vx_mps[k] +
+                        static_cast<double>(in.vy_mps[k]) * in.vy_mps[k]);
       }
       ++cl.n;
       const std::int32_t c = in.cell[k];
@@ -197,16 +199,16 @@ const std::vector<ObjectState>& ObjectExtractor::finish(const ExtractionInput& i
       det.cells = static_cast<std::uint32_t>(cl.cell_centres.size());
       det.mass = cl.w;
       det.mean_age_s = std::max(0.0, cl.wage_s / cl.w);
-      // Spread of all particles around their own mean (the smear test looks at every particle).
-      const double all_vx = cl.wvx / cl.w, all_vy = cl.wvy / cl.w;
-      const double all_speed = std::hypot(all_vx, all_vy);
-      const double var = cl.wvv / cl.w - all_speed * all_speed;
+      // Spread of the same particles around that velocity. The coherence test (spread ratio)
+      // judges tested particles only: the tangential velocities of newborn ones are prior draws,
+      // wide for every object, so a cluster without tested particles is not judged by it.
+      const double var = (mature ? cl.mwvv / cl.mw : cl.wvv / cl.w) - speed * speed;
       det.velocity_std_mps = std::sqrt(std::max(0.0, var) / 2.0);
       det.mean_p_dynamic = cl.sum_pd / static_cast<double>(det.cells);
       const double ratio = p_.filter.max_velocity_spread_ratio;
       if (det.velocity_std_mps > p_.filter.max_velocity_std_mps ||
-          (ratio > 0.0 && det.velocity_std_mps > ratio * speed) || det.mass < p_.filter.min_mass ||
-          det.mean_p_dynamic < p_.filter.min_mean_p_dynamic) {
+          (ratio > 0.0 && mature && det.velocity_std_mps > ratio * speed) ||
+          det.mass < p_.filter.min_mass || det.mean_p_dynamic < p_.filter.min_mean_p_dynamic) {
         ++stats_.dropped_incoherent;
         continue;
       }

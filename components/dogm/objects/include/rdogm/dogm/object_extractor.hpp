@@ -23,7 +23,7 @@ struct ObjectDetail {
   std::uint32_t cells = 0;        ///< distinct grid cells of the cluster
   double mass = 0.0;              ///< summed particle weight (≈ Σ P(dyn) of its cells)
   double mean_age_s = 0.0;        ///< weight-averaged particle age
-  double velocity_std_mps = 0.0;  ///< weighted spread of particle velocities (RMS of both axes)
+  double velocity_std_mps = 0.0;  ///< weighted spread of the velocity's particles (RMS per axis)
   double mean_p_dynamic = 0.0;    ///< mean P(dyn) of its cells
 };
 
@@ -96,7 +96,7 @@ class ObjectExtractor {
  private:
   struct Cluster {
     double w = 0.0, wx = 0.0, wy = 0.0, wvx = 0.0, wvy = 0.0, wvv = 0.0, wage_s = 0.0;
-    double mw = 0.0, mwvx = 0.0, mwvy = 0.0;  ///< particles old enough for the velocity
+    double mw = 0.0, mwvx = 0.0, mwvy = 0.0, mwvv = 0.0;  ///< tested particles (velocity)
     double sum_pd = 0.0;
     std::uint32_t n = 0;
     std::int32_t last_cell = -1;

@@ -39,9 +39,11 @@ struct ObjectFilterParams {
   double max_length_m = 20.0;  ///< longer clusters are dropped (implausible)
   double max_velocity_std_mps =
       1e9;  ///< clusters with a wider particle velocity spread are dropped
-  /// Clusters whose velocity spread exceeds this multiple of their mean speed are dropped: the
+  /// Clusters whose velocity spread exceeds this multiple of their speed are dropped: the tested
   /// particles of a moving object agree on its motion; a smear of particles with random
-  /// velocities has a mean speed well below its spread. 0 = off.
+  /// velocities has a speed well below its spread. Spread and speed are those of the particles
+  /// the velocity comes from (ObjectVelocityParams); a cluster of newborn particles only is not
+  /// judged (their tangential velocities are prior draws). 0 = off.
   double max_velocity_spread_ratio = 0.0;
   double min_mass = 0.0;            ///< summed particle weight of the cluster
   double min_mean_p_dynamic = 0.0;  ///< mean P(dyn) of the cluster's cells
