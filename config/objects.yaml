@@ -24,7 +24,7 @@ filter:
   max_velocity_std_mps: 1000.0  # particle velocity spread (RMS per axis); not selective in the simulation
   max_velocity_spread_ratio: 1.0  # drop clusters whose velocity spread > this × speed (both over the tested particles of the velocity); 0 = off
   min_mass: 6.0             # summed particle weight (≈ 8 cells at P(dyn) 0.75): drops false dynamic specks
-  min_mean_p_dynamic: 0.60  # mean P(dyn) of the cluster's cells (the pedestrian's clusters: 0.60-0.70)
+  min_mean_p_dynamic: 0.50  # mean P(dyn) of the cluster's cells (the pedestrian's clusters: 0.50-0.70)
 
 velocity:
   min_particle_age_s: 0.5   # object velocity from particles at least this old (newborn: untested birth draws); 0 = all
