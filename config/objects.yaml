@@ -42,6 +42,7 @@ classes:                    # first matching rule wins (docs/objects.md); speed 
   large_min_length_m: 14.0          # 3. length >= this → large_vehicle (car clusters reach 5-25 m: smear)
   two_wheeler_max_length_m: 2.6     # 4. length < this and width < two_wheeler_max_width_m → two_wheeler
   two_wheeler_max_width_m: 1.2
+  two_wheeler_max_speed_mps: 5.0    #    or speed < this (after rules 1-3: bicycles; urban cyclists 3-3.5 m/s); 0 = off
                                     # 5. otherwise car
 
 tracking:

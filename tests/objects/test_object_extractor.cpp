@@ -362,6 +362,13 @@ TEST(ObjectClassRule, TypicalExtentsAndSpeeds) {
   EXPECT_EQ(classifyObject(15.0, 2.5, 8.0, c), ObjectClass::kLargeVehicle);  // bus + smear
   EXPECT_EQ(classifyObject(9.0, 2.5, 8.0, c), ObjectClass::kCar);  // a smeared car cluster
   EXPECT_EQ(classifyObject(1.8, 0.6, 5.0, c), ObjectClass::kTwoWheeler);
+  // Rule 4's speed band: a cyclist's cluster smeared to car size (urban: 2-5 m long at 3 m/s).
+  ASSERT_DOUBLE_EQ(c.two_wheeler_max_speed_mps, 5.0);
+  EXPECT_EQ(classifyObject(4.5, 1.8, 3.2, c), ObjectClass::kTwoWheeler);
+  EXPECT_EQ(classifyObject(4.5, 1.8, 5.5, c), ObjectClass::kCar);
+  ObjectClassParams extent_only = c;
+  extent_only.two_wheeler_max_speed_mps = 0.0;
+  EXPECT_EQ(classifyObject(4.5, 1.8, 3.2, extent_only), ObjectClass::kCar);
   EXPECT_EQ(classifyObject(2.2, 0.8, 12.0, c), ObjectClass::kTwoWheeler);
   EXPECT_EQ(classifyObject(0.5, 0.5, 1.3, c), ObjectClass::kPedestrian);
   EXPECT_EQ(classifyObject(0.8, 0.4, 1.0, c), ObjectClass::kPedestrian);
@@ -393,6 +400,7 @@ TEST(ObjectParams, ShippedConfigLoadsAndBadValuesAreRefusedNamingTheKey) {
   refused("filter: {max_velocity_spread_ratio: -1}", "filter.max_velocity_spread_ratio");
   refused("velocity: {min_particle_age_s: -0.1}", "velocity.min_particle_age_s");
   refused("velocity: {min_age: 1}", "velocity.min_age");
+  refused("classes: {two_wheeler_max_speed_mps: -2}", "classes.two_wheeler_max_speed_mps");
   refused("foo: 1", "foo");
 }
 

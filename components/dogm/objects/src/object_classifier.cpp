@@ -16,6 +16,8 @@ ObjectClass classifyObject(double length_m, double width_m, double speed_mps,
     return ObjectClass::kPedestrianGroup;
   }
   if (length_m >= p.large_min_length_m) return ObjectClass::kLargeVehicle;
+  // Faster than walking, slower than traffic: a bicycle (its cluster is as smeared as a car's).
+  if (speed_mps < p.two_wheeler_max_speed_mps) return ObjectClass::kTwoWheeler;
   if (length_m < p.two_wheeler_max_length_m && width_m < p.two_wheeler_max_width_m) {
     return ObjectClass::kTwoWheeler;
   }

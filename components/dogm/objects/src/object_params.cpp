@@ -144,6 +144,7 @@ ObjectParams ObjectParams::fromYaml(const YAML::Node& root) {
     s.get("group_max_length_m", p.classes.group_max_length_m);
     s.get("two_wheeler_max_length_m", p.classes.two_wheeler_max_length_m);
     s.get("two_wheeler_max_width_m", p.classes.two_wheeler_max_width_m);
+    s.get("two_wheeler_max_speed_mps", p.classes.two_wheeler_max_speed_mps);
     s.finish();
   }
   {
@@ -194,6 +195,7 @@ void ObjectParams::validate() const {
   nonNegative("classes.group_max_length_m", classes.group_max_length_m);
   nonNegative("classes.two_wheeler_max_length_m", classes.two_wheeler_max_length_m);
   nonNegative("classes.two_wheeler_max_width_m", classes.two_wheeler_max_width_m);
+  nonNegative("classes.two_wheeler_max_speed_mps", classes.two_wheeler_max_speed_mps);
   positive("tracking.gate_m", tracking.gate_m);
   nonNegative("tracking.max_coast_s", tracking.max_coast_s);
   nonNegative("tracking.motion_window_s", tracking.motion_window_s);

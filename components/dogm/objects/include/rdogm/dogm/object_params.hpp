@@ -69,7 +69,8 @@ struct ObjectScoreParams {
 /// 1. speed < pedestrian_max_speed_mps and length < pedestrian_max_length_m → pedestrian
 /// 2. speed < group_max_speed_mps and length < group_max_length_m → pedestrian_group
 /// 3. length ≥ large_min_length_m → large_vehicle
-/// 4. length < two_wheeler_max_length_m and width < two_wheeler_max_width_m → two_wheeler
+/// 4. speed < two_wheeler_max_speed_mps, or length < two_wheeler_max_length_m and
+///    width < two_wheeler_max_width_m → two_wheeler
 /// 5. otherwise car.
 struct ObjectClassParams {
   double large_min_length_m = 14.0;
@@ -79,6 +80,7 @@ struct ObjectClassParams {
   double group_max_length_m = 30.0;
   double two_wheeler_max_length_m = 2.6;
   double two_wheeler_max_width_m = 1.2;
+  double two_wheeler_max_speed_mps = 0.0;  ///< 0: no speed rule (extent only)
 };
 
 /// Frame-to-frame association (stable ids, age) and smoothing.
