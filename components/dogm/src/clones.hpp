@@ -3,7 +3,10 @@
 // core: the same IEEE operations in the same order, so the same results on every CPU.
 #pragma once
 
-#if defined(__GNUC__) && defined(__x86_64__) && defined(__ELF__) && !defined(__clang__)
+// Not under ThreadSanitizer: the clones' ifunc resolvers run during relocation, before the TSan
+// runtime is initialised, and the instrumented resolver crashes the program at load.
+#if defined(__GNUC__) && defined(__x86_64__) && defined(__ELF__) && !defined(__clang__) && \
+    !defined(__SANITIZE_THREAD__)
 #define RDOGM_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define RDOGM_CLONES

@@ -310,7 +310,8 @@ int run(const Options& opt) {
     frame_details_out.open(stage.path("frame_details.csv"));
     frame_details_out
         << "sequence,timestamp_us,particles,dynamic_cells,clustered_particles,clusters,"
-           "dropped_small,dropped_slow,dropped_long,dropped_incoherent,objects,gt\n";
+           "dropped_small,dropped_slow,dropped_long,dropped_incoherent,unproven,not_moving,objects,"
+           "gt\n";
     gt_details_out.open(stage.path("gt_details.csv"));
     gt_details_out
         << "sequence,timestamp_us,track_id,class,x,y,vx,vy,nearest_pred_m,pred_vx,pred_vy,"
@@ -410,8 +411,9 @@ int run(const Options& opt) {
         frame_details_out << seq << ',' << t << ',' << filter.numParticles() << ','
                           << st.dynamic_cells << ',' << st.clustered_particles << ',' << st.clusters
                           << ',' << st.dropped_small << ',' << st.dropped_slow << ','
-                          << st.dropped_long << ',' << st.dropped_incoherent << ','
-                          << frame.predictions.size() << ',' << frame.gt.size() << '\n';
+                          << st.dropped_long << ',' << st.dropped_incoherent << ',' << st.unproven
+                          << ',' << st.not_moving << ',' << frame.predictions.size() << ','
+                          << frame.gt.size() << '\n';
       }
       if (gt_details_out.is_open()) {
         for (const auto& g : frame.gt) {
