@@ -756,6 +756,19 @@ TEST(Config, ModeSelectsPresetAndSwitchesOverride) {
   EXPECT_FALSE(a.dynablox.enabled);
   EXPECT_TRUE(a.correction.enabled);
   EXPECT_EQ(a.ism.type, IsmType::kRayCast);
+  // The ablation is named (dogm_eval / dogm_node warn with these when --mode would reset them).
+  EXPECT_EQ(a.modificationsOffPreset(),
+            (std::vector<std::string>{"ism", "false_static_detection"}));
+  EXPECT_TRUE(h.modificationsOffPreset().empty());
+  EXPECT_TRUE(DogmParams::fromYamlFile(std::string(RDOGM_CONFIG_DIR) + "/dogm.yaml")
+                  .modificationsOffPreset()
+                  .empty());  // the shipped config spells out the radar-centric preset
+  DogmParams b = a;
+  b.applyMode(Mode::kHsbofRs);
+  EXPECT_TRUE(b.modificationsOffPreset().empty());
+  const DogmParams c =
+      DogmParams::fromYaml(YAML::Load("mode: hsbof_rs\nmodifications: {rcs_weighting: false}"));
+  EXPECT_EQ(c.modificationsOffPreset(), std::vector<std::string>{"rcs_weighting"});
 }
 
 }  // namespace

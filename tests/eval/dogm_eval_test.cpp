@@ -250,6 +250,30 @@ TEST_F(DogmEvalTool, CorruptPredictionsAreRefusedWithOneLineAndNoMetrics) {
   EXPECT_FALSE(fs::exists(out / "objects.csv"));
 }
 
+TEST_F(DogmEvalTool, ModeOverAnAblationConfigWarnsNamingTheResetSwitches) {
+  // --mode sets all five switches to its preset; a config that changed some (an ablation) would
+  // silently run the preset instead. Scored from an empty predictions file: only the config is
+  // read.
+  const fs::path cfg = root_ / "ablation.yaml";
+  {
+    std::ofstream out(cfg);
+    out << "mode: radar_centric\nmodifications: {false_static_detection: false}\n";
+  }
+  const fs::path pred = root_ / "empty.csv";
+  rdogm::eval::writeObjectsCsv(pred.string(), {});
+  const std::string common = "--dataset " + dataset_.string() + " --predictions " + pred.string() +
+                             " --config " + cfg.string() + " --quiet --out ";
+  const RunResult with_mode =
+      run(common + (root_ / "abl_mode").string() + " --mode radar_centric", root_ / "abl.err");
+  ASSERT_EQ(with_mode.exit_code, 0) << with_mode.err;
+  EXPECT_NE(with_mode.err.find("warning: --mode radar_centric resets"), std::string::npos)
+      << with_mode.err;
+  EXPECT_NE(with_mode.err.find("(false_static_detection)"), std::string::npos) << with_mode.err;
+  const RunResult without = run(common + (root_ / "abl").string(), root_ / "abl2.err");
+  ASSERT_EQ(without.exit_code, 0) << without.err;
+  EXPECT_EQ(without.err.find("warning"), std::string::npos) << without.err;
+}
+
 TEST_F(DogmEvalTool, BadArgumentsExitTwoWithOneLine) {
   const std::vector<std::string> bad = {
       "--dataset " + dataset_.string() + " --mode fast --out " + (root_ / "b1").string(),

@@ -27,6 +27,20 @@ void DogmParams::applyMode(Mode m) {
   particles.range_rate_sampling = rc;
 }
 
+std::vector<std::string> DogmParams::modificationsOffPreset() const {
+  DogmParams preset = *this;
+  preset.applyMode(mode);
+  std::vector<std::string> off;
+  if (ism.type != preset.ism.type) off.emplace_back("ism");
+  if (state.rcs_weighting != preset.state.rcs_weighting) off.emplace_back("rcs_weighting");
+  if (correction.enabled != preset.correction.enabled) off.emplace_back("measurement_correction");
+  if (dynablox.enabled != preset.dynablox.enabled) off.emplace_back("false_static_detection");
+  if (particles.range_rate_sampling != preset.particles.range_rate_sampling) {
+    off.emplace_back("range_rate_particle_sampling");
+  }
+  return off;
+}
+
 int DogmParams::gridCells() const {
   return static_cast<int>(std::lround(grid.size_m / grid.resolution_m));
 }

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace YAML {
 class Node;
@@ -123,6 +124,9 @@ struct DogmParams {
   static DogmParams defaults();
   /// Sets the per-modification switches to the preset of `m` (mode itself too).
   void applyMode(Mode m);
+  /// Names of the `modifications:` switches whose value differs from the preset of `mode` (an
+  /// ablation in the config), e.g. {"measurement_correction"}. applyMode() would undo them.
+  std::vector<std::string> modificationsOffPreset() const;
   static DogmParams fromYamlFile(const std::string& path);
   static DogmParams fromYaml(const YAML::Node& root);
   void validate() const;
