@@ -760,6 +760,11 @@ TEST(Config, ModeSelectsPresetAndSwitchesOverride) {
   EXPECT_EQ(a.modificationsOffPreset(),
             (std::vector<std::string>{"ism", "false_static_detection"}));
   EXPECT_TRUE(h.modificationsOffPreset().empty());
+  EXPECT_EQ(a.modeResetWarning("tool", "hsbof_rs"),
+            "tool: warning: --mode hsbof_rs resets the config's modifications: switches that "
+            "differ from its mode's preset (ism, false_static_detection); leave out --mode to run "
+            "the config as written");
+  EXPECT_EQ(h.modeResetWarning("tool", "radar_centric"), "");
   EXPECT_TRUE(DogmParams::fromYamlFile(std::string(RDOGM_CONFIG_DIR) + "/dogm.yaml")
                   .modificationsOffPreset()
                   .empty());  // the shipped config spells out the radar-centric preset

@@ -41,6 +41,16 @@ std::vector<std::string> DogmParams::modificationsOffPreset() const {
   return off;
 }
 
+std::string DogmParams::modeResetWarning(const std::string& tool,
+                                         const std::string& cli_mode) const {
+  std::string off;
+  for (const std::string& k : modificationsOffPreset()) off += (off.empty() ? "" : ", ") + k;
+  if (off.empty()) return off;
+  return tool + ": warning: --mode " + cli_mode +
+         " resets the config's modifications: switches that differ from its mode's preset (" + off +
+         "); leave out --mode to run the config as written";
+}
+
 int DogmParams::gridCells() const {
   return static_cast<int>(std::lround(grid.size_m / grid.resolution_m));
 }

@@ -258,15 +258,8 @@ int run(const Options& opt) {
       dogm::DogmParams::fromYamlFile(opt.config.empty() ? cfg_dir + "/dogm.yaml" : opt.config);
   if (!opt.mode.empty()) {
     // --mode sets every switch to its preset: an ablation written in the config would be lost.
-    std::string off;
-    for (const std::string& k : params.modificationsOffPreset())
-      off += (off.empty() ? "" : ", ") + k;
-    if (!off.empty()) {
-      std::cerr << "dogm_eval: warning: --mode " << opt.mode
-                << " resets the config's modifications: switches that differ from its mode's "
-                   "preset ("
-                << off << "); leave out --mode to run the config as written\n";
-    }
+    const std::string w = params.modeResetWarning("dogm_eval", opt.mode);
+    if (!w.empty()) std::cerr << w << '\n';
   }
   if (opt.mode == "radar_centric") {
     params.applyMode(dogm::Mode::kRadarCentric);

@@ -297,17 +297,8 @@ int main(int argc, char** argv) {
     params = rdogm::dogm::DogmParams::fromYamlFile(config);
     if (!mode.empty()) {
       // --mode sets every switch to its preset: an ablation written in the config would be lost.
-      std::string off;
-      for (const std::string& k : params.modificationsOffPreset()) {
-        off += (off.empty() ? "" : ", ") + k;
-      }
-      if (!off.empty()) {
-        std::fprintf(stderr,
-                     "dogm_node: warning: --mode %s resets the config's modifications: switches "
-                     "that differ from its mode's preset (%s); leave out --mode to run the "
-                     "config as written\n",
-                     mode.c_str(), off.c_str());
-      }
+      const std::string w = params.modeResetWarning("dogm_node", mode);
+      if (!w.empty()) std::fprintf(stderr, "%s\n", w.c_str());
       params.applyMode(mode == "hsbof_rs" ? rdogm::dogm::Mode::kHsbofRs
                                           : rdogm::dogm::Mode::kRadarCentric);
     }

@@ -127,6 +127,9 @@ struct DogmParams {
   /// Names of the `modifications:` switches whose value differs from the preset of `mode` (an
   /// ablation in the config), e.g. {"measurement_correction"}. applyMode() would undo them.
   std::vector<std::string> modificationsOffPreset() const;
+  /// The warning a tool prints when its --mode `cli_mode` is about to applyMode() over such an
+  /// ablation (naming the switches it resets); empty when there is none.
+  std::string modeResetWarning(const std::string& tool, const std::string& cli_mode) const;
   static DogmParams fromYamlFile(const std::string& path);
   static DogmParams fromYaml(const YAML::Node& root);
   void validate() const;
