@@ -137,7 +137,7 @@ TEST_F(DogmEvalTool, MetricsJsonHasExactlyTheSchemaKeysAndFractionsInUnitRange) 
   }
 }
 
-// Measured on this seed (docs/evaluation.md): recall 0.884, precision 0.861, Δx 0.68 m,
+// Measured on this seed (docs/evaluation.md): recall 0.884, precision 0.853, Δx 0.68 m,
 // Δv 0.42 m/s (0.52 before the object velocity came from tested particles only), 4 600 particles.
 // Asserted with margin below what it does; issue 5's targets are Δx <= 1 m, Δv <= 0.5 m/s.
 TEST_F(DogmEvalTool, CrossingVehicleRadarCentricTableOne) {

@@ -111,7 +111,7 @@ TEST(Pipeline, CrossingCarOverDdsWritesEveryOutputAndMatchesInProcess) {
       e["table1"]["precision"].get<double>());
   EXPECT_NEAR(recall, e["table1"]["recall"].get<double>(), 0.05);
   EXPECT_NEAR(m["table1"]["precision"].get<double>(), e["table1"]["precision"].get<double>(), 0.05);
-  // Seed 1 in-process: recall 0.88, precision 0.88 (three seeds: 0.867 / 0.854; 0.866 / 0.817
+  // Seed 1 in-process: recall 0.88, precision 0.85 (three seeds: 0.875 / 0.839; 0.866 / 0.817
   // before the object velocity and its coherence test used tested particles only, session 5;
   // 0.861 / 0.743 before the occupied hold and the neighbour rule of session 4, with seed 1 at
   // 0.91 / 0.75 — single seeds move by a few points, docs/evaluation.md).
@@ -119,7 +119,7 @@ TEST(Pipeline, CrossingCarOverDdsWritesEveryOutputAndMatchesInProcess) {
   EXPECT_GE(m["table1"]["precision"].get<double>(), 0.80)
       << "precision of the crossing car over DDS (issue 5: 0.483 before the Radar-Dynablox "
          "ever-free change, 0.750 after, 0.81 with the occupied hold and the neighbour rule, "
-         "0.88 with the velocity of tested particles)";
+         "0.85 with the velocity of tested particles)";
   fs::remove_all(dir);
 }
 
