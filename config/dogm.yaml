@@ -50,6 +50,9 @@ particles:
   max_particles: 200000              # hard cap of the pool (births beyond it are refused and counted)
   birth_per_cell: 8                  # particles created in each newly dynamic cell (keeps the pool near the paper's < 10k)
   birth_max_distance_m: 0.5          # births only in cells within this distance of their detection
+  birth_fit_share: 0.75              # share of births with the tangential velocity of a range-rate fit (docs/algorithm.md 11); 0 = all from the uniform prior
+  birth_fit_radius_m: 2.0            # the fit uses the moving detections this close to the cell's detection
+  birth_fit_max_sigma_mps: 5.0       # ... and only when its tangential 1-sigma is below this
   max_per_cell: 32                   # resampling keeps at most this many per cell
   min_cell_dynamic: 0.05             # cells with P(dyn) below this lose their particles
   max_speed_mps: 30.0                # bound of sampled and predicted velocities [29]

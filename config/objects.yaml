@@ -5,6 +5,8 @@
 cells:
   min_p_dynamic: 0.0        # besides argmax = dynamic, P(dyn) must reach this
   min_cell_speed_mps: 0.0   # cells whose weighted mean particle speed is lower are left out
+  max_since_occupied_s: 0.3 # only cells measured occupied within this time, or near such a cell (docs/objects.md); 0 = off
+  occupied_radius_m: 1.0    # "near": Chebyshev distance to that cell
 
 cluster:                    # rdogm::cluster::HdbscanParams (docs/evaluation_metrics.md)
   min_cluster_size: 20      # particles
@@ -53,7 +55,7 @@ tracking:
   # Motion proof: report an object only when its track centre moved over the last motion_window_s
   # at >= max(motion_min_speed_mps, motion_min_ratio * particle speed). False dynamic cells on static
   # structure carry particle velocities but their clusters stay put. motion_window_s 0 disables it.
-  motion_window_s: 0.5
+  motion_window_s: 0.3
   motion_min_ratio: 0.5
   motion_min_speed_mps: 0.3
   report_unproven: false    # report tracks younger than the window (motion not yet provable)

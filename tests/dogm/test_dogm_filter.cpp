@@ -321,6 +321,51 @@ TEST(DogmFilter, TargetWithRangeRate5mpsIsDynamicWithinTwoScans) {
   EXPECT_NEAR(vr_sum / p.size(), 5.0, 1.0);
 }
 
+// particles.birth_fit_share: a rigid target seen over 11 degrees of azimuth has range rates that
+// fix its tangential velocity (the slope of v_r over the azimuth); births take it from the fit
+// instead of the uniform prior, whose tangential spread is +-30 m/s.
+TEST(DogmFilter, BirthVelocityFollowsTheRangeRateFitOfTheTarget) {
+  const SensorMount m = frontRadar();
+  const EgoState e = ego(0, 0, 0);
+  const double vx = 2.0, vy = 6.0;  // mostly tangential at x = 15 m
+  struct Stats {
+    double mean_vy = 0.0, std_vy = 0.0;
+    std::size_t n = 0;
+  };
+  const auto run = [&](double share) {
+    DogmParams p = DogmParams::defaults();
+    p.particles.birth_fit_share = share;
+    DogmFilter f(p, 3);
+    for (int k = 0; k < 2; ++k) {  // cells turn dynamic in the second scan (births)
+      const double dt = k * kStepUs * 1e-6;
+      const auto d = segment(e, m, 15.0 + vx * dt, -1.5 + vy * dt, 15.0 + vx * dt, 1.5 + vy * dt,
+                             0.2, vx, vy);
+      const UpdateResult r = f.update(scan(k * kStepUs, m, e, d));
+      EXPECT_EQ(r.status, UpdateStatus::kOk);
+      EXPECT_EQ(invariantViolation(f), "");
+    }
+    const ParticleSet& ps = f.particles();
+    Stats st;
+    st.n = ps.size();
+    for (std::size_t i = 0; i < st.n; ++i) st.mean_vy += ps.vy_mps[i];
+    st.mean_vy /= static_cast<double>(std::max<std::size_t>(st.n, 1));
+    for (std::size_t i = 0; i < st.n; ++i) {
+      st.std_vy += (ps.vy_mps[i] - st.mean_vy) * (ps.vy_mps[i] - st.mean_vy);
+    }
+    st.std_vy = std::sqrt(st.std_vy / static_cast<double>(std::max<std::size_t>(st.n, 1)));
+    return st;
+  };
+  const Stats fit = run(1.0), prior = run(0.0);
+  std::cout << "fit: n " << fit.n << " vy " << fit.mean_vy << " +- " << fit.std_vy
+            << "; prior: n " << prior.n << " vy " << prior.mean_vy << " +- " << prior.std_vy
+            << "\n";
+  ASSERT_GT(fit.n, 50u);
+  ASSERT_GT(prior.n, 50u);
+  EXPECT_NEAR(fit.mean_vy, vy, 0.5);
+  EXPECT_LT(fit.std_vy, 1.5);
+  EXPECT_GT(prior.std_vy, 8.0);  // uniform over +-30 m/s: 17 m/s
+}
+
 TEST(DogmFilter, CrossingTargetStaysDynamicThroughZeroRangeRateInRadarCentric) {
   const CrossingOutcome rc = runCrossing(Mode::kRadarCentric, true);
   const CrossingOutcome hs = runCrossing(Mode::kHsbofRs);

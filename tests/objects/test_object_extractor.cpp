@@ -268,6 +268,57 @@ TEST(ObjectExtractor, MotionProofReportsMovingBlobsAndHoldsBackOnesThatStayPut) 
   EXPECT_GT(unproven, 0u);
 }
 
+// cells.max_since_occupied_s / occupied_radius_m: dynamic cells that no scan measured occupied
+// lately, nor a cell within the radius, are left out (particles carry dynamic mass into unobserved
+// space); without the grid's occupied times, or with the rule off, every blob counts.
+TEST(ObjectExtractor, OnlyCellsNearARecentOccupiedMeasurementAreClustered) {
+  Scene s;
+  const Blob fresh{-8.0, 0.0, 3.0, 1.4, 6.0, 0.0};  // its cells measured occupied 0.1 s ago
+  const Blob near{0.0, 8.0, 3.0, 1.4, 6.0, 0.0};    // only a cell 0.4 m beyond its end, 0.1 s ago
+  const Blob stale{8.0, 0.0, 3.0, 1.4, 6.0, 0.0};   // measured occupied 0.5 s ago
+  const Blob far{0.0, -8.0, 3.0, 1.4, 6.0, 0.0};    // a recent cell 1.4 m beyond its end
+  const std::int64_t t = 2'000'000;
+  s.build({fresh, near, stale, far}, t, 1'000'000);
+  ObjectParams p = testParams();
+  p.cells.max_since_occupied_s = 0.3;
+  p.cells.occupied_radius_m = 1.0;
+  {
+    ObjectExtractor ex(p);  // a grid without occupied times is not filtered
+    EXPECT_EQ(ex.extract(s.geom, s.cells, s.particles, t).size(), 4u);
+  }
+  s.cells.enableOccupiedHold();
+  const auto stamp = [&](const Blob& b, std::int64_t when) {
+    for (double x = b.cx - b.length / 2 + 0.1; x < b.cx + b.length / 2; x += kRes) {
+      for (double y = b.cy - b.width / 2 + 0.1; y < b.cy + b.width / 2; y += kRes) {
+        s.cells.last_occupied_us[static_cast<std::size_t>(s.geom.cellIndex(x, y))] = when;
+      }
+    }
+  };
+  stamp(fresh, t - 100'000);
+  stamp(stale, t - 500'000);
+  s.cells.last_occupied_us[static_cast<std::size_t>(
+      s.geom.cellIndex(near.cx + near.length / 2 + 0.4, near.cy))] = t - 100'000;
+  s.cells.last_occupied_us[static_cast<std::size_t>(
+      s.geom.cellIndex(far.cx + far.length / 2 + 1.4, far.cy))] = t - 100'000;
+  {
+    ObjectExtractor ex(p);
+    const auto& objs = ex.extract(s.geom, s.cells, s.particles, t);
+    ASSERT_EQ(objs.size(), 2u);
+    const ObjectState* a = nearest(objs, fresh.cx, fresh.cy);
+    const ObjectState* b = nearest(objs, near.cx, near.cy);
+    EXPECT_LT(std::hypot(a->x_m - fresh.cx, a->y_m - fresh.cy), 0.1);
+    // Of `near` only the cells within 1 m (5 cells) of that cell: the columns centred at 1.0, 1.2
+    // and 1.4 m (the stamped cell is centred at 1.9 m).
+    EXPECT_NEAR(b->x_m, 1.2, 0.1);
+    EXPECT_NEAR(b->y_m, near.cy, 0.1);
+  }
+  {
+    p.cells.max_since_occupied_s = 0.0;  // off
+    ObjectExtractor ex(p);
+    EXPECT_EQ(ex.extract(s.geom, s.cells, s.particles, t).size(), 4u);
+  }
+}
+
 // Bit-equality of two doubles (== would also accept -0.0 vs 0.0).
 bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
@@ -392,6 +443,8 @@ TEST(ObjectParams, ShippedConfigLoadsAndBadValuesAreRefusedNamingTheKey) {
     ADD_FAILURE() << "not refused: " << yaml;
   };
   refused("cluster: {min_cluster_size: 1}", "cluster.min_cluster_size");
+  refused("cells: {max_since_occupied_s: -0.1}", "cells.max_since_occupied_s");
+  refused("cells: {occupied_radius_m: .nan}", "cells.occupied_radius_m");
   refused("cluster: {selection: best}", "cluster.selection");
   refused("score: {age_share: 1.5}", "score.age_share");
   refused("tracking: {gate_m: -1}", "tracking.gate_m");

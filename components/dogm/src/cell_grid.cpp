@@ -15,7 +15,7 @@ void CellGrid::resize(int width, int height) {
   for (auto* v : {&free_run, &static_run, &free_before}) v->assign(n, 0);
   for (auto& v : scratch4_) v.assign(n, 0.0f);
   scratch_u8_.assign(n, 0);
-  last_occupied_us.clear();  // only with the occupied hold (enableOccupiedHold)
+  last_occupied_us.clear();  // only after enableOccupiedHold
   scratch_i64_.clear();
   fillUnknown();
 }

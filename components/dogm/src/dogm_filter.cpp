@@ -75,7 +75,9 @@ DogmFilter::DogmFilter(const DogmParams& params, std::uint64_t seed)
   geom_.height = n;
   geom_.resolution_m = p_.grid.resolution_m;
   cells_.resize(n, n);
-  if (p_.state.occupied_hold_s > 0.0) cells_.enableOccupiedHold();
+  // Times of the last occupied measurement: the occupied hold and the object extraction's
+  // backed-cell rule (objects.yaml cells.max_since_occupied_s) read them, in both modes.
+  cells_.enableOccupiedHold();
   particles_.resetIndex(n * n);
   touched_.assign(static_cast<std::size_t>(n) * n, 0);
   meas_.reserve(static_cast<std::size_t>(n) * n);
@@ -336,10 +338,63 @@ void DogmFilter::updateParticleWeights(const SensorPose& pose, double /*vr_std_m
   }
 }
 
-void DogmFilter::birthParticles(const SensorPose& pose, std::int64_t t_us, UpdateResult& r) {
+bool DogmFilter::fitVelocity(const SensorPose& pose, int j, double vr_std_mps) {
+  // Every point of a rigid, translating object has v_r = u . v (u: unit line of sight), so the
+  // range rates of one object seen under different azimuths determine v; the tangential part is
+  // the slope of v_r over the azimuth. Least squares over the moving detections near j whose
+  // range rate is close to j's (same object), 2x2 normal equations.
+  const auto& pp = p_.particles;
+  const double vr_j = dets_.vr_mps[j];
+  const double thr = p_.state.vr_threshold_mps;
+  double a11 = 0.0, a12 = 0.0, a22 = 0.0, b1 = 0.0, b2 = 0.0;
+  int n = 0;
+  det_index_.forEachWithin(dets_.x_m[j], dets_.y_m[j], pp.birth_fit_radius_m,
+                           [&](int i, double) {
+                             const double vr = dets_.vr_mps[i];
+                             if (std::fabs(vr) < thr || std::fabs(vr - vr_j) > 3.0) return;
+                             const double lx = dets_.x_m[i] - pose.x_m, ly = dets_.y_m[i] - pose.y_m;
+                             const double ln = fastHypot(lx, ly);
+                             if (!(ln > 0.0)) return;
+                             const double ux = lx / ln, uy = ly / ln;
+                             a11 += ux * ux;
+                             a12 += ux * uy;
+                             a22 += uy * uy;
+                             b1 += ux * vr;
+                             b2 += uy * vr;
+                             ++n;
+                           });
+  if (n < 3) return false;
+  const double det = a11 * a22 - a12 * a12;
+  if (!(det > 0.0)) return false;
+  // Smaller eigenvalue of A: the information along the tangential direction.
+  const double tr = a11 + a22;
+  const double lmin = 0.5 * (tr - std::sqrt(std::max(0.0, tr * tr - 4.0 * det)));
+  const double sr = std::max(vr_std_mps, 0.05);
+  if (!(lmin > 0.0)) return false;
+  const double sigma_t = sr / std::sqrt(lmin);
+  if (!(sigma_t <= pp.birth_fit_max_sigma_mps)) return false;
+  const double vx = (a22 * b1 - a12 * b2) / det, vy = (a11 * b2 - a12 * b1) / det;
+  if (!(vx * vx + vy * vy <= pp.max_speed_mps * pp.max_speed_mps)) return false;
+  fit_vx_[j] = static_cast<float>(vx);
+  fit_vy_[j] = static_cast<float>(vy);
+  fit_sigma_[j] = static_cast<float>(sigma_t);
+  return true;
+}
+
+void DogmFilter::birthParticles(const SensorPose& pose, std::int64_t t_us, double vr_std_mps,
+                                UpdateResult& r) {
   const auto& pp = p_.particles;
   const double res = geom_.resolution_m;
   const std::size_t nb = static_cast<std::size_t>(pp.birth_per_cell);
+  const bool fit = pp.birth_fit_share > 0.0 && pp.range_rate_sampling;
+  if (fit) {
+    fit_state_.assign(dets_.size(), 0);
+    fit_vx_.resize(dets_.size());
+    fit_vy_.resize(dets_.size());
+    fit_sigma_.resize(dets_.size());
+  }
+  const std::size_t nb_fit =
+      fit ? static_cast<std::size_t>(std::lround(pp.birth_fit_share * static_cast<double>(nb))) : 0;
   for (std::size_t k = 0; k < meas_.size(); ++k) {
     if (meas_.cls[k] != MeasClass::kOccupied) continue;
     if (meas_.dist_m[k] > pp.birth_max_distance_m) continue;
@@ -366,6 +421,11 @@ void DogmFilter::birthParticles(const SensorPose& pose, std::int64_t t_us, Updat
     const double vmax = converted_flag_[c]
                             ? std::min(pp.max_speed_mps, p_.dynablox.birth_max_speed_mps)
                             : pp.max_speed_mps;
+    bool fitted = false;
+    if (nb_fit > 0 && det >= 0 && !converted_flag_[c]) {
+      if (fit_state_[det] == 0) fit_state_[det] = fitVelocity(pose, det, vr_std_mps) ? 1 : 2;
+      fitted = fit_state_[det] == 1;
+    }
     for (std::size_t b = 0; b < nb; ++b) {
       const double x = x0 + rng_.uniform() * res;
       const double y = y0 + rng_.uniform() * res;
@@ -384,7 +444,16 @@ void DogmFilter::birthParticles(const SensorPose& pose, std::int64_t t_us, Updat
         double vr = dets_.vr_mps[det] + pp.range_rate_sigma_mps * rng_.normal();
         vr = std::clamp(vr, -vmax, vmax);
         const double vt_max = std::sqrt(std::max(0.0, vmax * vmax - vr * vr));
-        const double vt = rng_.uniform(-vt_max, vt_max);
+        double vt = 0.0;
+        if (fitted && b < nb_fit) {
+          // Tangential part of the fitted velocity at this particle's line of sight, spread by
+          // the fit's uncertainty (at least the radial birth spread).
+          const double st = std::max(static_cast<double>(fit_sigma_[det]), pp.range_rate_sigma_mps);
+          vt = -fit_vx_[det] * ly + fit_vy_[det] * lx + st * rng_.normal();
+          vt = std::clamp(vt, -vt_max, vt_max);
+        } else {
+          vt = rng_.uniform(-vt_max, vt_max);
+        }
         vx = vr * lx - vt * ly;
         vy = vr * ly + vt * lx;
       } else {
@@ -407,6 +476,12 @@ std::size_t DogmFilter::holdOccupied(std::int64_t t_us) {
   std::int64_t* last = cells_.last_occupied_us.data();
   std::size_t held = 0;
   const std::size_t n = meas_.size();
+  if (p_.state.occupied_hold_s <= 0.0) {  // no hold: only the times
+    for (std::size_t k = 0; k < n; ++k) {
+      if (meas_.cls[k] == MeasClass::kOccupied) last[meas_.cell[k]] = t_us;
+    }
+    return 0;
+  }
   for (std::size_t k = 0; k < n; ++k) {
     const std::int32_t c = meas_.cell[k];
     if (meas_.cls[k] == MeasClass::kOccupied) {
@@ -492,7 +567,7 @@ UpdateResult DogmFilter::update(const RadarScanData& scan) {
   r.time.ism_ms = msSince(t_step);
   // 2) cell states (eqs. 5-12)
   state_model_.compute(meas_, dets_, cells_, scan.sensor.range_rate_std_mps);
-  if (p_.state.occupied_hold_s > 0.0) r.held_cells = holdOccupied(t);
+  r.held_cells = holdOccupied(t);
   prev_argmax_dyn_.resize(meas_.size());
   for (std::size_t k = 0; k < meas_.size(); ++k) {
     prev_argmax_dyn_[k] = cells_.argmax(meas_.cell[k]) == kD ? 1 : 0;
@@ -506,7 +581,7 @@ UpdateResult DogmFilter::update(const RadarScanData& scan) {
   r.time.state_ms = msSince(t_step);
   // 4) particle weights (eq. 16), births in newly dynamic cells, normalisation and resampling
   updateParticleWeights(pose, scan.sensor.range_rate_std_mps);
-  birthParticles(pose, t, r);
+  birthParticles(pose, t, scan.sensor.range_rate_std_mps, r);
   for (const std::int32_t c : converted_) converted_flag_[c] = 0;
   particles_.sortAndResample(cells_.p_dynamic.data(), p_.particles.max_per_cell,
                              p_.particles.min_cell_dynamic, rng_);

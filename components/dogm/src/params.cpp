@@ -197,6 +197,9 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root) {
     p.particles.max_particles = static_cast<std::uint32_t>(max_particles);
     m.get("birth_per_cell", p.particles.birth_per_cell);
     m.get("birth_max_distance_m", p.particles.birth_max_distance_m);
+    m.get("birth_fit_share", p.particles.birth_fit_share);
+    m.get("birth_fit_radius_m", p.particles.birth_fit_radius_m);
+    m.get("birth_fit_max_sigma_mps", p.particles.birth_fit_max_sigma_mps);
     m.get("max_per_cell", p.particles.max_per_cell);
     m.get("min_cell_dynamic", p.particles.min_cell_dynamic);
     m.get("max_speed_mps", p.particles.max_speed_mps);
@@ -313,6 +316,9 @@ void DogmParams::validate() const {
     fail("particles.max_per_cell", "must be in [1, 100000]");
   }
   requireRange("particles.birth_max_distance_m", particles.birth_max_distance_m, 0.0, 100.0);
+  requireRange("particles.birth_fit_share", particles.birth_fit_share, 0.0, 1.0);
+  requireRange("particles.birth_fit_radius_m", particles.birth_fit_radius_m, 0.0, 100.0);
+  requireRange("particles.birth_fit_max_sigma_mps", particles.birth_fit_max_sigma_mps, 0.0, 1000.0);
   requireRange("particles.min_cell_dynamic", particles.min_cell_dynamic, 0.0, 1.0);
   requireRange("particles.max_speed_mps", particles.max_speed_mps, 0.0, 1000.0, true);
   requireRange("particles.range_rate_sigma_mps", particles.range_rate_sigma_mps, 0.0, 100.0, true);

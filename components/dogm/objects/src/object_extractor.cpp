@@ -73,12 +73,34 @@ void ObjectExtractor::gather(const GridGeometry& geom, const CellGrid& cells,
   // 1. Particles of the dynamic cells (particles are sorted by cell).
   const std::size_t n = particles.size();
   const double min_speed2 = p_.cells.min_cell_speed_mps * p_.cells.min_cell_speed_mps;
+  // Cells backed by a recent occupied measurement (cells.max_since_occupied_s): the dynamic mass
+  // that particles carry into cells no scan has seen occupied lately (unobserved space, the
+  // smear of untested birth velocities) does not make an object.
+  const bool backed_rule = p_.cells.max_since_occupied_s > 0.0 && !cells.last_occupied_us.empty();
+  const auto max_since_us =
+      static_cast<std::int64_t>(std::llround(p_.cells.max_since_occupied_s / kUsToS));
+  const int reach = static_cast<int>(p_.cells.occupied_radius_m / geom.resolution_m + 1e-9);
+  const auto recent = [&](int col, int row) {
+    const std::int64_t last = cells.last_occupied_us[static_cast<std::size_t>(row) * geom.width +
+                                                     static_cast<std::size_t>(col)];
+    return last != CellGrid::kNeverUs && timestamp_us - last <= max_since_us;
+  };
   std::size_t i = 0;
   while (i < n) {
     const std::int32_t c = particles.cell[i];
     const std::size_t e = particles.cellEnd(c);
-    const bool dynamic = c >= 0 && c < cells.numCells() && cells.argmax(c) == kD &&
-                         cells.p_dynamic[c] >= p_.cells.min_p_dynamic;
+    bool dynamic = c >= 0 && c < cells.numCells() && cells.argmax(c) == kD &&
+                   cells.p_dynamic[c] >= p_.cells.min_p_dynamic;
+    if (dynamic && backed_rule) {
+      const int col = c % geom.width, row = c / geom.width;
+      bool backed = recent(col, row);
+      const int y1 = std::min(geom.height - 1, row + reach);
+      const int x1 = std::min(geom.width - 1, col + reach);
+      for (int y = std::max(0, row - reach); y <= y1 && !backed; ++y) {
+        for (int x = std::max(0, col - reach); x <= x1 && !backed; ++x) backed = recent(x, y);
+      }
+      dynamic = backed;
+    }
     bool fast = true;
     if (dynamic && min_speed2 > 0.0) {
       double vx = 0.0, vy = 0.0;

@@ -89,6 +89,8 @@ ObjectParams ObjectParams::fromYaml(const YAML::Node& root) {
     Section s(r.sub("cells"), "cells");
     s.get("min_p_dynamic", p.cells.min_p_dynamic);
     s.get("min_cell_speed_mps", p.cells.min_cell_speed_mps);
+    s.get("max_since_occupied_s", p.cells.max_since_occupied_s);
+    s.get("occupied_radius_m", p.cells.occupied_radius_m);
     s.finish();
   }
   {
@@ -167,6 +169,8 @@ ObjectParams ObjectParams::fromYaml(const YAML::Node& root) {
 void ObjectParams::validate() const {
   unit("cells.min_p_dynamic", cells.min_p_dynamic);
   nonNegative("cells.min_cell_speed_mps", cells.min_cell_speed_mps);
+  nonNegative("cells.max_since_occupied_s", cells.max_since_occupied_s);
+  nonNegative("cells.occupied_radius_m", cells.occupied_radius_m);
   if (cluster.min_cluster_size < 2) fail("cluster.min_cluster_size", "must be >= 2");
   if (cluster.min_samples < 0) fail("cluster.min_samples", "must be >= 0");
   nonNegative("cluster.root_member_max_distance_m", cluster.root_member_max_distance_m);

@@ -34,7 +34,7 @@ inline int argmax4(T u, T f, T s, T d) {
 class CellGrid {
  public:
   void resize(int width, int height);
-  /// Allocates last_occupied_us (state.occupied_hold_s > 0); without it the array stays empty.
+  /// Allocates last_occupied_us (DogmFilter always does); without it the array stays empty.
   void enableOccupiedHold();
   /// Every cell unknown (P(unk) = 1), history cleared.
   void fillUnknown();
@@ -59,7 +59,8 @@ class CellGrid {
   std::vector<std::uint8_t> static_run;   ///< consecutive cycles classified static
   std::vector<std::uint8_t> free_before;  ///< free_run when the current static run started
   /// Time of the last scan that measured the cell occupied (kNeverUs: never); empty unless
-  /// enableOccupiedHold() was called (state.occupied_hold_s > 0).
+  /// enableOccupiedHold() was called (DogmFilter: always; read by the occupied hold and by the
+  /// object extraction).
   std::vector<std::int64_t> last_occupied_us;
   static constexpr std::int64_t kNeverUs = std::numeric_limits<std::int64_t>::min() / 4;
 

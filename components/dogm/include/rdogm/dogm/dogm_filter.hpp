@@ -88,7 +88,11 @@ class DogmFilter {
   void prepareDetections(const RadarScanData& scan, const SensorPose& pose, UpdateResult& r);
   void updateParticleWeights(const SensorPose& pose, double vr_std_mps);
   std::size_t holdOccupied(std::int64_t t_us);
-  void birthParticles(const SensorPose& pose, std::int64_t t_us, UpdateResult& r);
+  void birthParticles(const SensorPose& pose, std::int64_t t_us, double vr_std_mps,
+                      UpdateResult& r);
+  /// Rigid-velocity fit of the range rates around detection j (birth_fit_*); false when the
+  /// neighbourhood does not determine the tangential part well enough.
+  bool fitVelocity(const SensorPose& pose, int j, double vr_std_mps);
 
   DogmParams p_;
   std::uint64_t seed_;
@@ -121,6 +125,9 @@ class DogmFilter {
   std::vector<std::uint32_t> decim_idx_;
   std::vector<std::int32_t> converted_;  ///< cells turned dynamic by Dynablox this scan
   std::vector<std::uint8_t> converted_flag_;
+  // per detection of the scan: 0 not fitted yet, 1 fit usable, 2 not usable (birth_fit_share)
+  std::vector<std::uint8_t> fit_state_;
+  std::vector<float> fit_vx_, fit_vy_, fit_sigma_;
 };
 
 }  // namespace rdogm::dogm

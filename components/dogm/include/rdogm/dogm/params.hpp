@@ -89,6 +89,12 @@ struct ParticleParams {
   double max_speed_mps = 30.0;           ///< bound of sampled velocities [29]
   bool range_rate_sampling = true;       ///< radial velocity from the nearest range rate
   double range_rate_sigma_mps = 0.5;     ///< f_r of eq. 16 and radial birth spread
+  /// Share of births whose tangential velocity comes from a fit of the range rates around the
+  /// cell's detection (one rigid velocity through the scan's neighbouring range rates); the rest
+  /// draw it from the uniform prior. 0 = off (docs/algorithm.md).
+  double birth_fit_share = 0.0;
+  double birth_fit_radius_m = 2.0;       ///< detections of the fit: this close to the cell's one
+  double birth_fit_max_sigma_mps = 1.5;  ///< fit used only when its tangential 1-sigma is below
   double epsilon = 0.01;                 ///< eq. 16
   double weight_gate_m = 3.0;            ///< eq. 16 applies when a detection is this close
   double position_noise_m_per_sqrt_s = 0.1;    ///< prediction process noise

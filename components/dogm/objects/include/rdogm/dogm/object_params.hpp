@@ -17,6 +17,11 @@ namespace rdogm::dogm {
 struct ObjectCellParams {
   double min_p_dynamic = 0.0;       ///< besides argmax = dynamic, P(dyn) must reach this
   double min_cell_speed_mps = 0.0;  ///< cells whose mean particle speed is lower are left out
+  /// A dynamic cell is gathered only when it, or a cell within occupied_radius_m of it
+  /// (Chebyshev), was measured occupied within this time (0: off; a grid without
+  /// CellGrid::last_occupied_us is not filtered).
+  double max_since_occupied_s = 0.0;
+  double occupied_radius_m = 0.0;
 };
 
 /// HDBSCAN* over particle positions (rdogm::cluster::HdbscanParams, see evaluation_metrics.md).
