@@ -137,13 +137,14 @@ TEST_F(DogmEvalTool, MetricsJsonHasExactlyTheSchemaKeysAndFractionsInUnitRange) 
   }
 }
 
-// Measured on this seed (docs/evaluation.md): recall 0.884, precision 0.853, Δx 0.68 m,
-// Δv 0.42 m/s (0.52 before the object velocity came from tested particles only), 4 600 particles.
-// Asserted with margin below what it does; issue 5's targets are Δx <= 1 m, Δv <= 0.5 m/s.
+// Measured on this seed (docs/evaluation.md): recall 0.954, precision 0.948, Δx 0.78 m,
+// Δv 0.45 m/s, 3 760 particles (session 6: range-rate fit births, backed cells, 0.3 s motion
+// proof; before: 0.884 / 0.853 / 0.68 / 0.42, 4 600). Asserted with margin below what it does;
+// issue 5's targets are recall >= 0.95, precision >= 0.80, Δx <= 1 m, Δv <= 0.5 m/s.
 TEST_F(DogmEvalTool, CrossingVehicleRadarCentricTableOne) {
   const nlohmann::json t1 = readJson(root_ / "rc" / "metrics.json")["table1"];
-  EXPECT_GE(t1["recall"].get<double>(), 0.85);
-  EXPECT_GE(t1["precision"].get<double>(), 0.75);
+  EXPECT_GE(t1["recall"].get<double>(), 0.90);
+  EXPECT_GE(t1["precision"].get<double>(), 0.85);
   EXPECT_LE(t1["dx_m"].get<double>(), 1.0);
   EXPECT_LE(t1["dv_mps"].get<double>(), 0.5);
   EXPECT_LE(t1["mean_particles"].get<double>(), 10000.0);
