@@ -95,8 +95,10 @@ void expectNoAllocationOnReplay(const DogmParams& params, const std::vector<Rada
 
 class DogmAllocationMode : public ::testing::TestWithParam<Mode> {
  protected:
+  // The shipped config (what users run: the occupied hold, the Dynablox neighbour rule and the
+  // range-rate fit of the births are on there, off in defaults()), in either mode.
   DogmParams params() const {
-    DogmParams p = DogmParams::defaults();
+    DogmParams p = DogmParams::fromYamlFile(std::string(RDOGM_CONFIG_DIR) + "/dogm.yaml");
     p.applyMode(GetParam());
     return p;
   }
