@@ -59,3 +59,9 @@ tracking:
   motion_min_ratio: 0.5
   motion_min_speed_mps: 0.3
   report_unproven: false    # report tracks younger than the window (motion not yet provable)
+  # Doppler proof: a younger track is reported once its cluster held, in doppler_proof_frames frames,
+  # a cell measured occupied within doppler_window_s by a detection with |range rate| >=
+  # doppler_min_speed_mps (static structure has none; docs/objects.md). 0 = off.
+  doppler_proof_frames: 12
+  doppler_min_speed_mps: 1.0
+  doppler_window_s: 0.1

@@ -338,8 +338,8 @@ TEST(DogmFilter, BirthVelocityFollowsTheRangeRateFitOfTheTarget) {
     DogmFilter f(p, 3);
     for (int k = 0; k < 2; ++k) {  // cells turn dynamic in the second scan (births)
       const double dt = k * kStepUs * 1e-6;
-      const auto d = segment(e, m, 15.0 + vx * dt, -1.5 + vy * dt, 15.0 + vx * dt, 1.5 + vy * dt,
-                             0.2, vx, vy);
+      const auto d =
+          segment(e, m, 15.0 + vx * dt, -1.5 + vy * dt, 15.0 + vx * dt, 1.5 + vy * dt, 0.2, vx, vy);
       const UpdateResult r = f.update(scan(k * kStepUs, m, e, d));
       EXPECT_EQ(r.status, UpdateStatus::kOk);
       EXPECT_EQ(invariantViolation(f), "");
@@ -356,9 +356,8 @@ TEST(DogmFilter, BirthVelocityFollowsTheRangeRateFitOfTheTarget) {
     return st;
   };
   const Stats fit = run(1.0), prior = run(0.0);
-  std::cout << "fit: n " << fit.n << " vy " << fit.mean_vy << " +- " << fit.std_vy
-            << "; prior: n " << prior.n << " vy " << prior.mean_vy << " +- " << prior.std_vy
-            << "\n";
+  std::cout << "fit: n " << fit.n << " vy " << fit.mean_vy << " +- " << fit.std_vy << "; prior: n "
+            << prior.n << " vy " << prior.mean_vy << " +- " << prior.std_vy << "\n";
   ASSERT_GT(fit.n, 50u);
   ASSERT_GT(prior.n, 50u);
   EXPECT_NEAR(fit.mean_vy, vy, 0.5);

@@ -734,9 +734,9 @@ TEST(Config, BadValuesAreRefusedNamingTheKey) {
             std::string::npos);
   EXPECT_NE(errorOf("particles: {birth_fit_share: 1.5}").find("particles.birth_fit_share"),
             std::string::npos);
-  EXPECT_NE(errorOf("particles: {birth_fit_max_sigma_mps: -1}")
-                .find("particles.birth_fit_max_sigma_mps"),
-            std::string::npos);
+  EXPECT_NE(
+      errorOf("particles: {birth_fit_max_sigma_mps: -1}").find("particles.birth_fit_max_sigma_mps"),
+      std::string::npos);
   EXPECT_NE(errorOf("mode: lidar").find("mode"), std::string::npos);
   EXPECT_NE(errorOf("modifications: {ism: bresenham}").find("modifications.ism"),
             std::string::npos);

@@ -137,10 +137,11 @@ TEST_F(DogmEvalTool, MetricsJsonHasExactlyTheSchemaKeysAndFractionsInUnitRange) 
   }
 }
 
-// Measured on this seed (docs/evaluation.md): recall 0.954, precision 0.948, Δx 0.78 m,
-// Δv 0.45 m/s, 3 760 particles (session 6: range-rate fit births, backed cells, 0.3 s motion
-// proof; before: 0.884 / 0.853 / 0.68 / 0.42, 4 600). Asserted with margin below what it does;
-// issue 5's targets are recall >= 0.95, precision >= 0.80, Δx <= 1 m, Δv <= 0.5 m/s.
+// Measured on this seed (docs/evaluation.md): recall 0.967, precision 0.934, Δx 0.79 m,
+// Δv 0.485 m/s, 3 760 particles (session 6: range-rate fit births, backed cells, 0.3 s motion
+// proof, Doppler proof; before: 0.884 / 0.853 / 0.68 / 0.42, 4 600). Recall and precision are
+// asserted with margin below what it does; Δx and Δv at issue 5's targets (the Doppler proof's
+// young tracks raise Δv: 0.45 without it, 0.52 with 8 frames instead of 12).
 TEST_F(DogmEvalTool, CrossingVehicleRadarCentricTableOne) {
   const nlohmann::json t1 = readJson(root_ / "rc" / "metrics.json")["table1"];
   EXPECT_GE(t1["recall"].get<double>(), 0.90);

@@ -268,6 +268,43 @@ TEST(ObjectExtractor, MotionProofReportsMovingBlobsAndHoldsBackOnesThatStayPut) 
   EXPECT_GT(unproven, 0u);
 }
 
+// tracking.doppler_proof_frames: a young track is reported before the motion window once its
+// cluster held, in that many frames, a cell measured occupied in the last doppler_window_s by a
+// detection with |range rate| >= doppler_min_speed_mps. A patch on static structure (|v_r| 0.2)
+// and a cell measured 0.3 s ago prove nothing.
+TEST(ObjectExtractor, DopplerProofReportsYoungTracksWithMovingDetections) {
+  ObjectParams p = shippedParams();
+  p.tracking.motion_window_s = 0.5;  // 10 frames of 50 ms before the window proves anything
+  p.tracking.doppler_proof_frames = 3;
+  p.tracking.doppler_min_speed_mps = 1.0;
+  p.tracking.doppler_window_s = 0.1;
+  p.cells.max_since_occupied_s = 0.0;  // every dynamic cell counts (not under test here)
+  constexpr std::int64_t kDtUs = 50'000;
+  const auto run = [&](const ObjectParams& params, float vr, std::int64_t age_us) {
+    Scene s;
+    s.cells.enableOccupiedHold();
+    ObjectExtractor ex(params);
+    std::vector<std::size_t> reported;  // objects per frame
+    for (int k = 0; k < 6; ++k) {
+      const std::int64_t t = 1'000'000 + k * kDtUs;
+      const Blob b{-10.0 + 6.0 * k * kDtUs * 1e-6, 0.0, 3.0, 1.4, 6.0, 0.0};
+      s.build({b}, t, 1'000'000, 500 + k);
+      const int c = s.geom.cellIndex(b.cx, b.cy);
+      s.cells.last_occupied_us[static_cast<std::size_t>(c)] = t - age_us;
+      s.cells.last_occupied_vr[static_cast<std::size_t>(c)] = vr;
+      reported.push_back(ex.extract(s.geom, s.cells, s.particles, t).size());
+    }
+    return reported;
+  };
+  // Proven in the third frame (k = 2), long before the 0.5 s window.
+  EXPECT_EQ(run(p, 6.0f, 0), (std::vector<std::size_t>{0, 0, 1, 1, 1, 1}));
+  EXPECT_EQ(run(p, 0.2f, 0), (std::vector<std::size_t>(6, 0)));        // static structure
+  EXPECT_EQ(run(p, 6.0f, 300'000), (std::vector<std::size_t>(6, 0)));  // not recent
+  ObjectParams off = p;
+  off.tracking.doppler_proof_frames = 0;
+  EXPECT_EQ(run(off, 6.0f, 0), (std::vector<std::size_t>(6, 0)));
+}
+
 // cells.max_since_occupied_s / occupied_radius_m: dynamic cells that no scan measured occupied
 // lately, nor a cell within the radius, are left out (particles carry dynamic mass into unobserved
 // space); without the grid's occupied times, or with the rule off, every blob counts.
@@ -444,6 +481,7 @@ TEST(ObjectParams, ShippedConfigLoadsAndBadValuesAreRefusedNamingTheKey) {
   };
   refused("cluster: {min_cluster_size: 1}", "cluster.min_cluster_size");
   refused("cells: {max_since_occupied_s: -0.1}", "cells.max_since_occupied_s");
+  refused("tracking: {doppler_proof_frames: -1}", "tracking.doppler_proof_frames");
   refused("cells: {occupied_radius_m: .nan}", "cells.occupied_radius_m");
   refused("cluster: {selection: best}", "cluster.selection");
   refused("score: {age_share: 1.5}", "score.age_share");

@@ -16,6 +16,7 @@ void CellGrid::resize(int width, int height) {
   for (auto& v : scratch4_) v.assign(n, 0.0f);
   scratch_u8_.assign(n, 0);
   last_occupied_us.clear();  // only after enableOccupiedHold
+  last_occupied_vr.clear();
   scratch_i64_.clear();
   fillUnknown();
 }
@@ -23,6 +24,7 @@ void CellGrid::resize(int width, int height) {
 void CellGrid::enableOccupiedHold() {
   const std::size_t n = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
   last_occupied_us.assign(n, kNeverUs);
+  last_occupied_vr.assign(n, 0.0f);
   scratch_i64_.assign(n, kNeverUs);
 }
 
@@ -35,6 +37,7 @@ void CellGrid::fillUnknown() {
   std::fill(static_run.begin(), static_run.end(), 0);
   std::fill(free_before.begin(), free_before.end(), 0);
   std::fill(last_occupied_us.begin(), last_occupied_us.end(), kNeverUs);
+  std::fill(last_occupied_vr.begin(), last_occupied_vr.end(), 0.0f);
 }
 
 template <typename T>
@@ -72,7 +75,10 @@ void CellGrid::shift(int dcol, int drow) {
   shiftArray(free_run, scratch_u8_, dcol, drow, std::uint8_t{0});
   shiftArray(static_run, scratch_u8_, dcol, drow, std::uint8_t{0});
   shiftArray(free_before, scratch_u8_, dcol, drow, std::uint8_t{0});
-  if (!last_occupied_us.empty()) shiftArray(last_occupied_us, scratch_i64_, dcol, drow, kNeverUs);
+  if (!last_occupied_us.empty()) {
+    shiftArray(last_occupied_us, scratch_i64_, dcol, drow, kNeverUs);
+    shiftArray(last_occupied_vr, scratch4_[0], dcol, drow, 0.0f);
+  }
 }
 
 namespace {
@@ -159,7 +165,10 @@ void CellGrid::decayAndShift(float uf, float us, float ud, int dcol, int drow) {
   shiftArray(free_run, scratch_u8_, dcol, drow, std::uint8_t{0});
   shiftArray(static_run, scratch_u8_, dcol, drow, std::uint8_t{0});
   shiftArray(free_before, scratch_u8_, dcol, drow, std::uint8_t{0});
-  if (!last_occupied_us.empty()) shiftArray(last_occupied_us, scratch_i64_, dcol, drow, kNeverUs);
+  if (!last_occupied_us.empty()) {
+    shiftArray(last_occupied_us, scratch_i64_, dcol, drow, kNeverUs);
+    shiftArray(last_occupied_vr, scratch4_[0], dcol, drow, 0.0f);
+  }
 }
 
 }  // namespace rdogm::dogm

@@ -348,21 +348,20 @@ bool DogmFilter::fitVelocity(const SensorPose& pose, int j, double vr_std_mps) {
   const double thr = p_.state.vr_threshold_mps;
   double a11 = 0.0, a12 = 0.0, a22 = 0.0, b1 = 0.0, b2 = 0.0;
   int n = 0;
-  det_index_.forEachWithin(dets_.x_m[j], dets_.y_m[j], pp.birth_fit_radius_m,
-                           [&](int i, double) {
-                             const double vr = dets_.vr_mps[i];
-                             if (std::fabs(vr) < thr || std::fabs(vr - vr_j) > 3.0) return;
-                             const double lx = dets_.x_m[i] - pose.x_m, ly = dets_.y_m[i] - pose.y_m;
-                             const double ln = fastHypot(lx, ly);
-                             if (!(ln > 0.0)) return;
-                             const double ux = lx / ln, uy = ly / ln;
-                             a11 += ux * ux;
-                             a12 += ux * uy;
-                             a22 += uy * uy;
-                             b1 += ux * vr;
-                             b2 += uy * vr;
-                             ++n;
-                           });
+  det_index_.forEachWithin(dets_.x_m[j], dets_.y_m[j], pp.birth_fit_radius_m, [&](int i, double) {
+    const double vr = dets_.vr_mps[i];
+    if (std::fabs(vr) < thr || std::fabs(vr - vr_j) > 3.0) return;
+    const double lx = dets_.x_m[i] - pose.x_m, ly = dets_.y_m[i] - pose.y_m;
+    const double ln = fastHypot(lx, ly);
+    if (!(ln > 0.0)) return;
+    const double ux = lx / ln, uy = ly / ln;
+    a11 += ux * ux;
+    a12 += ux * uy;
+    a22 += uy * uy;
+    b1 += ux * vr;
+    b2 += uy * vr;
+    ++n;
+  });
   if (n < 3) return false;
   const double det = a11 * a22 - a12 * a12;
   if (!(det > 0.0)) return false;
@@ -474,18 +473,24 @@ std::size_t DogmFilter::holdOccupied(std::int64_t t_us) {
   // object left. The free mass becomes unknown (no evidence); the occupied cells are stamped.
   const std::uint64_t hold_us = static_cast<std::uint64_t>(p_.state.occupied_hold_s * 1e6);
   std::int64_t* last = cells_.last_occupied_us.data();
+  float* last_vr = cells_.last_occupied_vr.data();
   std::size_t held = 0;
   const std::size_t n = meas_.size();
+  const auto stamp = [&](std::size_t k, std::int32_t c) {
+    last[c] = t_us;
+    const int j = meas_.det[k];
+    last_vr[c] = j >= 0 ? std::fabs(dets_.vr_mps[static_cast<std::size_t>(j)]) : 0.0f;
+  };
   if (p_.state.occupied_hold_s <= 0.0) {  // no hold: only the times
     for (std::size_t k = 0; k < n; ++k) {
-      if (meas_.cls[k] == MeasClass::kOccupied) last[meas_.cell[k]] = t_us;
+      if (meas_.cls[k] == MeasClass::kOccupied) stamp(k, meas_.cell[k]);
     }
     return 0;
   }
   for (std::size_t k = 0; k < n; ++k) {
     const std::int32_t c = meas_.cell[k];
     if (meas_.cls[k] == MeasClass::kOccupied) {
-      last[c] = t_us;
+      stamp(k, c);
     } else if (meas_.m_f[k] > 0.0f && last[c] != CellGrid::kNeverUs &&
                // t_us >= last[c] (earlier timestamps are refused): exact as unsigned
                static_cast<std::uint64_t>(t_us) - static_cast<std::uint64_t>(last[c]) <= hold_us) {

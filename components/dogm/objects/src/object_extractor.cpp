@@ -44,6 +44,7 @@ void ExtractionInput::clear() {
   cell.clear();
   cell_slot.clear();
   cell_p_dynamic.clear();
+  cell_doppler.clear();
 }
 
 const std::vector<ObjectState>& ObjectExtractor::extract(const DogmFilter& filter,
@@ -85,6 +86,10 @@ void ObjectExtractor::gather(const GridGeometry& geom, const CellGrid& cells,
                                                      static_cast<std::size_t>(col)];
     return last != CellGrid::kNeverUs && timestamp_us - last <= max_since_us;
   };
+  const bool doppler_rule = p_.tracking.doppler_proof_frames > 0 &&
+                            !cells.last_occupied_us.empty() && !cells.last_occupied_vr.empty();
+  const auto doppler_us =
+      static_cast<std::int64_t>(std::llround(p_.tracking.doppler_window_s / kUsToS));
   std::size_t i = 0;
   while (i < n) {
     const std::int32_t c = particles.cell[i];
@@ -110,6 +115,14 @@ void ObjectExtractor::gather(const GridGeometry& geom, const CellGrid& cells,
       ++out.dynamic_cells;
       const auto slot = static_cast<std::uint32_t>(out.cell_p_dynamic.size());
       out.cell_p_dynamic.push_back(cells.p_dynamic[c]);
+      std::uint8_t doppler = 0;
+      if (doppler_rule) {
+        const auto ci = static_cast<std::size_t>(c);
+        const std::int64_t last = cells.last_occupied_us[ci];
+        doppler = last != CellGrid::kNeverUs && timestamp_us - last <= doppler_us &&
+                  cells.last_occupied_vr[ci] >= p_.tracking.doppler_min_speed_mps;
+      }
+      out.cell_doppler.push_back(doppler);
       for (std::size_t k = i; k < e; ++k) {
         out.points.push_back(cluster::Point2{particles.x_m[k], particles.y_m[k]});
         out.vx_mps.push_back(particles.vx_mps[k]);
@@ -144,6 +157,7 @@ const std::vector<ObjectState>& ObjectExtractor::finish(const ExtractionInput& i
       cl.w = cl.wx = cl.wy = cl.wvx = cl.wvy = cl.wvv = cl.wage_s = cl.sum_pd = 0.0;
       cl.mw = cl.mwvx = cl.mwvy = cl.mwvv = 0.0;
       cl.n = 0;
+      cl.doppler = false;
       cl.last_cell = -1;
       cl.cell_centres.clear();
     }
@@ -175,6 +189,7 @@ const std::vector<ObjectState>& ObjectExtractor::finish(const ExtractionInput& i
       if (c != cl.last_cell) {
         cl.last_cell = c;
         cl.sum_pd += in.cell_p_dynamic[in.cell_slot[k]];
+        if (!in.cell_doppler.empty() && in.cell_doppler[in.cell_slot[k]]) cl.doppler = true;
         double cx = 0.0, cy = 0.0;
         geom.cellCenter(c, cx, cy);
         cl.cell_centres.push_back(cluster::Point2{cx, cy});
@@ -227,6 +242,7 @@ const std::vector<ObjectState>& ObjectExtractor::finish(const ExtractionInput& i
       const double var = (mature ? cl.mwvv / cl.mw : cl.wvv / cl.w) - speed * speed;
       det.velocity_std_mps = std::sqrt(std::max(0.0, var) / 2.0);
       det.mean_p_dynamic = cl.sum_pd / static_cast<double>(det.cells);
+      det.doppler = cl.doppler;
       const double ratio = p_.filter.max_velocity_spread_ratio;
       if (det.velocity_std_mps > p_.filter.max_velocity_std_mps ||
           (ratio > 0.0 && mature && det.velocity_std_mps > ratio * speed) ||
@@ -316,6 +332,7 @@ void ObjectExtractor::associate(std::int64_t timestamp_us) {
     tr->vx_mps = o.vx_mps;
     tr->vy_mps = o.vy_mps;
     tr->last_us = timestamp_us;
+    if (cand_details_[c].doppler) ++tr->doppler_frames;
     // Motion proof over the window: the centre must have moved.
     const double win_s = p_.tracking.motion_window_s;
     bool report = true;
@@ -328,7 +345,8 @@ void ObjectExtractor::associate(std::int64_t timestamp_us) {
       while (drop + 1 < h.size() && h[drop + 1].t_us <= timestamp_us - win_us) ++drop;
       if (drop > 0) h.erase(h.begin(), h.begin() + static_cast<std::ptrdiff_t>(drop));
       if (h.front().t_us > timestamp_us - win_us) {
-        report = p_.tracking.report_unproven;
+        const int dpf = p_.tracking.doppler_proof_frames;
+        report = p_.tracking.report_unproven || (dpf > 0 && tr->doppler_frames >= dpf);
         if (!report) ++stats_.unproven;
       } else {
         const double dt_s = static_cast<double>(timestamp_us - h.front().t_us) * kUsToS;

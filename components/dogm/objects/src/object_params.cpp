@@ -159,6 +159,9 @@ ObjectParams ObjectParams::fromYaml(const YAML::Node& root) {
     s.get("motion_min_ratio", p.tracking.motion_min_ratio);
     s.get("motion_min_speed_mps", p.tracking.motion_min_speed_mps);
     s.get("report_unproven", p.tracking.report_unproven);
+    s.get("doppler_proof_frames", p.tracking.doppler_proof_frames);
+    s.get("doppler_min_speed_mps", p.tracking.doppler_min_speed_mps);
+    s.get("doppler_window_s", p.tracking.doppler_window_s);
     s.finish();
   }
   r.finish();
@@ -202,6 +205,9 @@ void ObjectParams::validate() const {
   nonNegative("classes.two_wheeler_max_speed_mps", classes.two_wheeler_max_speed_mps);
   positive("tracking.gate_m", tracking.gate_m);
   nonNegative("tracking.max_coast_s", tracking.max_coast_s);
+  if (tracking.doppler_proof_frames < 0) fail("tracking.doppler_proof_frames", "must be >= 0");
+  nonNegative("tracking.doppler_min_speed_mps", tracking.doppler_min_speed_mps);
+  nonNegative("tracking.doppler_window_s", tracking.doppler_window_s);
   nonNegative("tracking.motion_window_s", tracking.motion_window_s);
   nonNegative("tracking.motion_min_ratio", tracking.motion_min_ratio);
   nonNegative("tracking.motion_min_speed_mps", tracking.motion_min_speed_mps);

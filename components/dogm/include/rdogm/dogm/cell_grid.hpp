@@ -62,6 +62,8 @@ class CellGrid {
   /// enableOccupiedHold() was called (DogmFilter: always; read by the occupied hold and by the
   /// object extraction).
   std::vector<std::int64_t> last_occupied_us;
+  /// |range rate| of the detection of that measurement (m/s); allocated with last_occupied_us.
+  std::vector<float> last_occupied_vr;
   static constexpr std::int64_t kNeverUs = std::numeric_limits<std::int64_t>::min() / 4;
 
   /// argmax of the four states of a cell (ties: the lower index, unknown first).

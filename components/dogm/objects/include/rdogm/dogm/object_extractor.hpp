@@ -25,6 +25,7 @@ struct ObjectDetail {
   double mean_age_s = 0.0;        ///< weight-averaged particle age
   double velocity_std_mps = 0.0;  ///< weighted spread of the velocity's particles (RMS per axis)
   double mean_p_dynamic = 0.0;    ///< mean P(dyn) of its cells
+  bool doppler = false;  ///< holds a cell with a recent moving detection (tracking.doppler_*)
 };
 
 /// What the last extract() saw (for diagnostics and the evaluation report).
@@ -59,7 +60,8 @@ struct ExtractionInput {
   std::vector<std::int32_t> cell;        ///< grid cell index
   std::vector<std::uint32_t> cell_slot;  ///< index into cell_p_dynamic
   // per gathered cell (ascending cell order)
-  std::vector<float> cell_p_dynamic;  ///< P(dyn) of the cell
+  std::vector<float> cell_p_dynamic;       ///< P(dyn) of the cell
+  std::vector<std::uint8_t> cell_doppler;  ///< recent moving detection (tracking.doppler_*)
   void clear();
 };
 
@@ -98,6 +100,7 @@ class ObjectExtractor {
     double w = 0.0, wx = 0.0, wy = 0.0, wvx = 0.0, wvy = 0.0, wvv = 0.0, wage_s = 0.0;
     double mw = 0.0, mwvx = 0.0, mwvy = 0.0, mwvv = 0.0;  ///< tested particles (velocity)
     double sum_pd = 0.0;
+    bool doppler = false;
     std::uint32_t n = 0;
     std::int32_t last_cell = -1;
     std::vector<cluster::Point2> cell_centres;
@@ -112,6 +115,7 @@ class ObjectExtractor {
       double x_m, y_m;
     };
     std::vector<Sample> history;  ///< centres over the last motion window (oldest first)
+    int doppler_frames = 0;       ///< frames whose cluster had ObjectDetail::doppler
   };
   void associate(std::int64_t timestamp_us);
 

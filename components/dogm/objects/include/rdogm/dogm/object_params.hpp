@@ -103,6 +103,12 @@ struct ObjectTrackingParams {
   double motion_min_speed_mps = 0.3;
   /// Report tracks younger than motion_window_s (not yet provable).
   bool report_unproven = false;
+  /// Doppler proof of a young track: reported before the motion window when in this many frames
+  /// its cluster held a cell measured occupied within doppler_window_s by a detection with
+  /// |range rate| >= doppler_min_speed_mps (0: off). Static structure has no such range rate.
+  int doppler_proof_frames = 0;
+  double doppler_min_speed_mps = 1.0;
+  double doppler_window_s = 0.1;
 };
 
 struct ObjectParams {
