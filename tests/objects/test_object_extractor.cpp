@@ -483,6 +483,7 @@ TEST(ObjectParams, ShippedConfigLoadsAndBadValuesAreRefusedNamingTheKey) {
   refused("cells: {max_since_occupied_s: -0.1}", "cells.max_since_occupied_s");
   refused("tracking: {doppler_proof_frames: -1}", "tracking.doppler_proof_frames");
   refused("cells: {occupied_radius_m: .nan}", "cells.occupied_radius_m");
+  refused("cells: {occupied_radius_m: 1e300}", "cells.occupied_radius_m");
   refused("cluster: {selection: best}", "cluster.selection");
   refused("score: {age_share: 1.5}", "score.age_share");
   refused("tracking: {gate_m: -1}", "tracking.gate_m");

@@ -343,6 +343,7 @@ bool DogmFilter::fitVelocity(const SensorPose& pose, int j, double vr_std_mps) {
   // range rates of one object seen under different azimuths determine v; the tangential part is
   // the slope of v_r over the azimuth. Least squares over the moving detections near j whose
   // range rate is close to j's (same object), 2x2 normal equations.
+  constexpr double kSameObjectMps = 3.0;  // range rates of one object differ by less over 2 m
   const auto& pp = p_.particles;
   const double vr_j = dets_.vr_mps[j];
   const double thr = p_.state.vr_threshold_mps;
@@ -350,7 +351,7 @@ bool DogmFilter::fitVelocity(const SensorPose& pose, int j, double vr_std_mps) {
   int n = 0;
   det_index_.forEachWithin(dets_.x_m[j], dets_.y_m[j], pp.birth_fit_radius_m, [&](int i, double) {
     const double vr = dets_.vr_mps[i];
-    if (std::fabs(vr) < thr || std::fabs(vr - vr_j) > 3.0) return;
+    if (std::fabs(vr) < thr || std::fabs(vr - vr_j) > kSameObjectMps) return;
     const double lx = dets_.x_m[i] - pose.x_m, ly = dets_.y_m[i] - pose.y_m;
     const double ln = fastHypot(lx, ly);
     if (!(ln > 0.0)) return;

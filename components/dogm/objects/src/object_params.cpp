@@ -174,6 +174,8 @@ void ObjectParams::validate() const {
   nonNegative("cells.min_cell_speed_mps", cells.min_cell_speed_mps);
   nonNegative("cells.max_since_occupied_s", cells.max_since_occupied_s);
   nonNegative("cells.occupied_radius_m", cells.occupied_radius_m);
+  if (cells.max_since_occupied_s > 3600.0) fail("cells.max_since_occupied_s", "must be <= 3600");
+  if (cells.occupied_radius_m > 50.0) fail("cells.occupied_radius_m", "must be <= 50");
   if (cluster.min_cluster_size < 2) fail("cluster.min_cluster_size", "must be >= 2");
   if (cluster.min_samples < 0) fail("cluster.min_samples", "must be >= 0");
   nonNegative("cluster.root_member_max_distance_m", cluster.root_member_max_distance_m);
@@ -208,6 +210,7 @@ void ObjectParams::validate() const {
   if (tracking.doppler_proof_frames < 0) fail("tracking.doppler_proof_frames", "must be >= 0");
   nonNegative("tracking.doppler_min_speed_mps", tracking.doppler_min_speed_mps);
   nonNegative("tracking.doppler_window_s", tracking.doppler_window_s);
+  if (tracking.doppler_window_s > 3600.0) fail("tracking.doppler_window_s", "must be <= 3600");
   nonNegative("tracking.motion_window_s", tracking.motion_window_s);
   nonNegative("tracking.motion_min_ratio", tracking.motion_min_ratio);
   nonNegative("tracking.motion_min_speed_mps", tracking.motion_min_speed_mps);

@@ -94,7 +94,7 @@ struct ParticleParams {
   /// draw it from the uniform prior. 0 = off (docs/algorithm.md).
   double birth_fit_share = 0.0;
   double birth_fit_radius_m = 2.0;       ///< detections of the fit: this close to the cell's one
-  double birth_fit_max_sigma_mps = 1.5;  ///< fit used only when its tangential 1-sigma is below
+  double birth_fit_max_sigma_mps = 5.0;  ///< fit used only when its tangential 1-sigma is below
   double epsilon = 0.01;                 ///< eq. 16
   double weight_gate_m = 3.0;            ///< eq. 16 applies when a detection is this close
   double position_noise_m_per_sqrt_s = 0.1;    ///< prediction process noise
