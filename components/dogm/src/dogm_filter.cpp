@@ -5,6 +5,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "cell_kernels.hpp"
+#include "clones.hpp"
 #include "rdogm/dogm/probability.hpp"
 
 namespace rdogm::dogm {
@@ -468,31 +470,37 @@ void DogmFilter::birthParticles(const SensorPose& pose, std::int64_t t_us, doubl
   }
 }
 
-std::size_t DogmFilter::holdOccupied(std::int64_t t_us) {
+// Steps 2) and 3) for every measured cell, one cell after another: eqs. 5-12, the occupied hold,
+// eq. 14, the grid update and Radar-Dynablox (the kernels of CellStateModel::compute,
+// StateCorrection::apply, updateGrid and FalseStaticDetector::apply, in that order). No step
+// reads another cell's state that an earlier step of this pass writes (the Dynablox neighbour rule
+// writes only the free history, which only Dynablox reads), so the result is that of five passes.
+RDOGM_CLONES [[gnu::flatten]] void DogmFilter::stateStep(std::int64_t t_us, double vr_std_mps,
+                                                         UpdateResult& r) {
+  state_model_.prepare(dets_, vr_std_mps);
+  const float* det_p_moving = state_model_.detPMoving();
   // Radars miss targets: within state.occupied_hold_s of a scan that measured a cell occupied, a
   // scan (of any sensor) that finds the cell free says that it missed the object, not that the
-  // object left. The free mass becomes unknown (no evidence); the occupied cells are stamped.
+  // object left. The free mass becomes unknown (no evidence); the occupied cells are stamped (also
+  // without the hold: the object extraction reads the times).
+  const bool hold = p_.state.occupied_hold_s > 0.0;
   const std::uint64_t hold_us = static_cast<std::uint64_t>(p_.state.occupied_hold_s * 1e6);
   std::int64_t* last = cells_.last_occupied_us.data();
   float* last_vr = cells_.last_occupied_vr.data();
-  std::size_t held = 0;
+  const bool correct = p_.correction.enabled, dynablox = p_.dynablox.enabled;
+  const double min_p = p_.time.min_state_probability;
+  const double to_unknown = p_.state.conflict_to_unknown;
+  std::size_t held = 0, corrected = 0, converted = 0;
   const std::size_t n = meas_.size();
-  const auto stamp = [&](std::size_t k, std::int32_t c) {
-    last[c] = t_us;
-    const int j = meas_.det[k];
-    last_vr[c] = j >= 0 ? std::fabs(dets_.vr_mps[static_cast<std::size_t>(j)]) : 0.0f;
-  };
-  if (p_.state.occupied_hold_s <= 0.0) {  // no hold: only the times
-    for (std::size_t k = 0; k < n; ++k) {
-      if (meas_.cls[k] == MeasClass::kOccupied) stamp(k, meas_.cell[k]);
-    }
-    return 0;
-  }
+  prev_argmax_dyn_.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     const std::int32_t c = meas_.cell[k];
+    kernel::cellMasses(p_.state, det_p_moving, meas_, k, dets_, cells_);  // eqs. 5-12
     if (meas_.cls[k] == MeasClass::kOccupied) {
-      stamp(k, c);
-    } else if (meas_.m_f[k] > 0.0f && last[c] != CellGrid::kNeverUs &&
+      last[c] = t_us;
+      const int j = meas_.det[k];
+      last_vr[c] = j >= 0 ? std::fabs(dets_.vr_mps[static_cast<std::size_t>(j)]) : 0.0f;
+    } else if (hold && meas_.m_f[k] > 0.0f && last[c] != CellGrid::kNeverUs &&
                // t_us >= last[c] (earlier timestamps are refused): exact as unsigned
                static_cast<std::uint64_t>(t_us) - static_cast<std::uint64_t>(last[c]) <= hold_us) {
       meas_.m_u[k] += meas_.m_f[k];
@@ -502,8 +510,17 @@ std::size_t DogmFilter::holdOccupied(std::int64_t t_us) {
       meas_.cls[k] = MeasClass::kUnknown;
       ++held;
     }
+    prev_argmax_dyn_[k] = cells_.argmax(c) == kD ? 1 : 0;
+    if (correct && kernel::correctCell(p_.correction, meas_, k, particles_)) ++corrected;  // eq. 14
+    kernel::updateCell(meas_, k, cells_, min_p, to_unknown);
+    if (dynablox && meas_.cls[k] != MeasClass::kUnknown && dynablox_.observe(cells_, c)) {
+      ++converted;
+      converted_.push_back(c);
+    }
   }
-  return held;
+  r.held_cells = held;
+  if (correct) r.corrected_cells = corrected;
+  if (dynablox) r.false_static_cells = converted;
 }
 
 UpdateResult DogmFilter::update(const RadarScanData& scan) {
@@ -571,18 +588,10 @@ UpdateResult DogmFilter::update(const RadarScanData& scan) {
   }
   r.measured_cells = meas_.size();
   r.time.ism_ms = msSince(t_step);
-  // 2) cell states (eqs. 5-12)
-  state_model_.compute(meas_, dets_, cells_, scan.sensor.range_rate_std_mps);
-  r.held_cells = holdOccupied(t);
-  prev_argmax_dyn_.resize(meas_.size());
-  for (std::size_t k = 0; k < meas_.size(); ++k) {
-    prev_argmax_dyn_[k] = cells_.argmax(meas_.cell[k]) == kD ? 1 : 0;
-  }
-  // 3) measurement grid correction (eq. 14), Bayesian update, false static detection
-  if (p_.correction.enabled) r.corrected_cells = correction_.apply(meas_, particles_);
-  updateGrid(meas_, cells_, p_.time.min_state_probability, p_.state.conflict_to_unknown);
+  // 2) cell states (eqs. 5-12), 3) measurement grid correction (eq. 14), Bayesian update, false
+  // static detection: one pass over the measured cells
   converted_.clear();
-  if (p_.dynablox.enabled) r.false_static_cells = dynablox_.apply(meas_, cells_, &converted_);
+  stateStep(t, scan.sensor.range_rate_std_mps, r);
   for (const std::int32_t c : converted_) converted_flag_[c] = 1;
   r.time.state_ms = msSince(t_step);
   // 4) particle weights (eq. 16), births in newly dynamic cells, normalisation and resampling

@@ -2,10 +2,29 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
+#include "cell_kernels.hpp"
 #include "rdogm/dogm/probability.hpp"
 
 namespace rdogm::dogm {
+
+namespace {
+// n bytes set to 0. The rows of a neighbourhood are short (11 bytes for radius 5): two
+// overlapping 8-byte stores instead of a memset call or a byte loop (the rule runs for thousands
+// of cells per scan).
+inline void zeroBytes(std::uint8_t* p, int n) {
+  const std::uint64_t zero = 0;
+  if (n >= 8 && n <= 16) {
+    std::memcpy(p, &zero, 8);
+    std::memcpy(p + n - 8, &zero, 8);
+  } else if (n > 16) {
+    std::memset(p, 0, static_cast<std::size_t>(n));
+  } else {
+    for (int i = 0; i < n; ++i) p[i] = 0;
+  }
+}
+}  // namespace
 
 double StateCorrection::pMoving(double speed_mps) const {
   return probMoving(speed_mps, p_.velocity_threshold_mps, p_.velocity_sigma_mps);
@@ -13,25 +32,14 @@ double StateCorrection::pMoving(double speed_mps) const {
 
 void StateCorrection::correct(double s_l, double d_l, double p_moving, double p_still,
                               double& m_static, double& m_dyn) {
-  const double s = m_static, d = m_dyn;
-  m_static = (1.0 - s_l * p_moving) * s + d_l * p_still * d;  // eq. 14, row 3
-  m_dyn = s_l * p_moving * s + (1.0 - d_l * p_still) * d;     // eq. 14, row 4
+  kernel::correct(s_l, d_l, p_moving, p_still, m_static, m_dyn);
 }
 
 std::size_t StateCorrection::apply(MeasurementGrid& meas, const ParticleSet& particles) const {
   std::size_t changed = 0;
   const std::size_t n = meas.size();
   for (std::size_t k = 0; k < n; ++k) {
-    if (meas.m_s[k] <= 0.0f && meas.m_d[k] <= 0.0f) continue;
-    double vx = 0.0, vy = 0.0;
-    if (particles.cellCount(meas.cell[k]) == 0) continue;  // no velocity information (fast path)
-    if (!particles.cellMeanVelocity(meas.cell[k], vx, vy)) continue;
-    const double pm = pMoving(fastHypot(vx, vy));
-    double s = meas.m_s[k], d = meas.m_d[k];
-    correct(p_.s_l, p_.d_l, pm, 1.0 - pm, s, d);
-    meas.m_s[k] = static_cast<float>(s);
-    meas.m_d[k] = static_cast<float>(d);
-    ++changed;
+    if (kernel::correctCell(p_, meas, k, particles)) ++changed;
   }
   return changed;
 }
@@ -88,13 +96,11 @@ void FalseStaticDetector::clearNeighbourFreeHistory(CellGrid& g, int c) const {
   const int col = c % w, row = c / w, r = p_.neighbour_radius_cells;
   const int r0 = std::max(0, row - r), r1 = std::min(h - 1, row + r);
   const int c0 = std::max(0, col - r), c1 = std::min(w - 1, col + r);
+  const int len = c1 - c0 + 1;
   for (int y = r0; y <= r1; ++y) {
-    std::uint8_t* fr = g.free_run.data() + static_cast<std::size_t>(y) * w;
-    std::uint8_t* fb = g.free_before.data() + static_cast<std::size_t>(y) * w;
-    for (int x = c0; x <= c1; ++x) {
-      fr[x] = 0;
-      fb[x] = 0;
-    }
+    const std::size_t row = static_cast<std::size_t>(y) * w + c0;
+    zeroBytes(g.free_run.data() + row, len);
+    zeroBytes(g.free_before.data() + row, len);
   }
 }
 

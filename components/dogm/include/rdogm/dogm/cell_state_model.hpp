@@ -54,6 +54,10 @@ class CellStateModel {
   /// Eqs. 5-12 for every cell of the measurement grid (masses written into meas.m_*).
   void compute(MeasurementGrid& meas, const DetectionSet& dets, const CellGrid& grid,
                double vr_std_mps);
+  /// The per-scan part of compute(): P(v_r != 0) of every detection (detPMoving()). DogmFilter
+  /// calls it and then runs the per-cell part fused with the other state steps.
+  void prepare(const DetectionSet& dets, double vr_std_mps);
+  const float* detPMoving() const { return det_p_moving_.data(); }
 
   const StateParams& params() const { return p_; }
 

@@ -87,7 +87,8 @@ class DogmFilter {
   void followEgo(const EgoState& ego, int& dcol, int& drow);
   void prepareDetections(const RadarScanData& scan, const SensorPose& pose, UpdateResult& r);
   void updateParticleWeights(const SensorPose& pose, double vr_std_mps);
-  std::size_t holdOccupied(std::int64_t t_us);
+  /// Steps 2-3 of a scan fused per measured cell (eqs. 5-14, the occupied hold, Radar-Dynablox).
+  void stateStep(std::int64_t t_us, double vr_std_mps, UpdateResult& r);
   void birthParticles(const SensorPose& pose, std::int64_t t_us, double vr_std_mps,
                       UpdateResult& r);
   /// Rigid-velocity fit of the range rates around detection j (birth_fit_*); false when the
