@@ -328,6 +328,66 @@ TEST(CellGrid, ShiftMovesContentAndEnteringCellsAreUnknown) {
   EXPECT_FLOAT_EQ(g.p_unknown[0], 1.0f);
 }
 
+TEST(CellGrid, InPlaceShiftsMatchACopyingReferenceInEveryDirection) {
+  // The shifts work in place (rows in an order that reads every source before it is written).
+  // Reference: a copy, new (c, r) = old (c + dcol, r + drow), entering cells unknown. Every
+  // direction, shifts by more than one cell and by more than the grid; decayAndShift() must give
+  // decay() followed by the reference shift, bit for bit.
+  const int w = 7, h = 5;
+  const auto fillGrid = [&](CellGrid& g) {
+    g.resize(w, h);
+    g.enableOccupiedHold();
+    for (int c = 0; c < w * h; ++c) {
+      const float f = 0.01f * static_cast<float>(c);
+      g.p_unknown[c] = 0.1f + f;
+      g.p_free[c] = 0.2f;
+      g.p_static[c] = 0.3f - 0.5f * f;
+      g.p_dynamic[c] = 0.4f - 0.5f * f;
+      g.free_run[c] = static_cast<std::uint8_t>(c + 1);
+      g.static_run[c] = static_cast<std::uint8_t>(2 * c + 1);
+      g.free_before[c] = static_cast<std::uint8_t>(3 * c + 1);
+      g.last_occupied_us[c] = 1000 + c;
+      g.last_occupied_vr[c] = 0.5f * static_cast<float>(c);
+    }
+  };
+  CellGrid ref0;
+  fillGrid(ref0);
+  const float uf = 0.05f, us = 0.02f, ud = 0.3f;
+  for (int dr = -6; dr <= 6; ++dr) {
+    for (int dc = -8; dc <= 8; ++dc) {
+      if (dr == 0 && dc == 0) continue;
+      CellGrid g, d, decayed;
+      fillGrid(g);
+      fillGrid(d);
+      fillGrid(decayed);
+      decayed.decay(uf, us, ud);
+      g.shift(dc, dr);
+      d.decayAndShift(uf, us, ud, dc, dr);
+      for (int r = 0; r < h; ++r) {
+        for (int c = 0; c < w; ++c) {
+          const int n = r * w + c;
+          const int sc = c + dc, sr = r + dr;
+          const bool in = sc >= 0 && sc < w && sr >= 0 && sr < h;
+          const int o = sr * w + sc;
+          SCOPED_TRACE(::testing::Message()
+                       << "shift " << dc << "," << dr << " cell " << c << "," << r);
+          EXPECT_EQ(g.free_run[n], in ? ref0.free_run[o] : 0);
+          EXPECT_EQ(g.static_run[n], in ? ref0.static_run[o] : 0);
+          EXPECT_EQ(d.free_before[n], in ? ref0.free_before[o] : 0);
+          EXPECT_EQ(g.last_occupied_us[n], in ? ref0.last_occupied_us[o] : CellGrid::kNeverUs);
+          EXPECT_EQ(d.last_occupied_vr[n], in ? ref0.last_occupied_vr[o] : 0.0f);
+          EXPECT_EQ(g.p_static[n], in ? ref0.p_static[o] : 0.0f);
+          // bit for bit: decay then shift
+          EXPECT_EQ(d.p_unknown[n], in ? decayed.p_unknown[o] : 1.0f);
+          EXPECT_EQ(d.p_free[n], in ? decayed.p_free[o] : 0.0f);
+          EXPECT_EQ(d.p_static[n], in ? decayed.p_static[o] : 0.0f);
+          EXPECT_EQ(d.p_dynamic[n], in ? decayed.p_dynamic[o] : 0.0f);
+        }
+      }
+    }
+  }
+}
+
 TEST(GridGeometry, CellWorldConversionsRoundTrip) {
   GridGeometry g;
   g.width = 500;

@@ -13,11 +13,9 @@ void CellGrid::resize(int width, int height) {
   const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
   for (auto* v : {&p_unknown, &p_free, &p_static, &p_dynamic}) v->assign(n, 0.0f);
   for (auto* v : {&free_run, &static_run, &free_before}) v->assign(n, 0);
-  for (auto& v : scratch4_) v.assign(n, 0.0f);
-  scratch_u8_.assign(n, 0);
+  for (auto& v : row_tmp_) v.assign(static_cast<std::size_t>(width), 0.0f);
   last_occupied_us.clear();  // only after enableOccupiedHold
   last_occupied_vr.clear();
-  scratch_i64_.clear();
   fillUnknown();
 }
 
@@ -25,7 +23,6 @@ void CellGrid::enableOccupiedHold() {
   const std::size_t n = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
   last_occupied_us.assign(n, kNeverUs);
   last_occupied_vr.assign(n, 0.0f);
-  scratch_i64_.assign(n, kNeverUs);
 }
 
 void CellGrid::fillUnknown() {
@@ -40,44 +37,53 @@ void CellGrid::fillUnknown() {
   std::fill(last_occupied_vr.begin(), last_occupied_vr.end(), 0.0f);
 }
 
+namespace {
+// Order of the rows of an in-place shift: new row r takes old row r + drow, so ascending rows for
+// drow >= 0 (the source row is not written yet) and descending ones for drow < 0.
+template <typename F>
+void forRows(int h, int drow, F&& f) {
+  if (drow >= 0) {
+    for (int r = 0; r < h; ++r) f(r);
+  } else {
+    for (int r = h - 1; r >= 0; --r) f(r);
+  }
+}
+}  // namespace
+
 template <typename T>
-void CellGrid::shiftArray(std::vector<T>& a, std::vector<T>& scratch, int dcol, int drow, T fill) {
+void CellGrid::shiftArray(std::vector<T>& a, int dcol, int drow, T fill) {
+  // In place (no second buffer): row by row in forRows() order, memmove within a row.
   const int w = width_;
   const int h = height_;
-  for (int r = 0; r < h; ++r) {
-    T* dst = scratch.data() + static_cast<std::size_t>(r) * w;
+  const int c0 = std::max(0, -dcol);
+  const int c1 = std::min(w, w - dcol);
+  forRows(h, drow, [&](int r) {
+    T* dst = a.data() + static_cast<std::size_t>(r) * w;
     const int src_r = r + drow;
-    if (src_r < 0 || src_r >= h) {
+    if (src_r < 0 || src_r >= h || c1 <= c0) {
       std::fill(dst, dst + w, fill);
-      continue;
+      return;
     }
     const T* src = a.data() + static_cast<std::size_t>(src_r) * w;
     // new col c takes old col c + dcol
-    const int c0 = std::max(0, -dcol);
-    const int c1 = std::min(w, w - dcol);
-    if (c1 <= c0) {
-      std::fill(dst, dst + w, fill);
-      continue;
-    }
+    std::memmove(dst + c0, src + c0 + dcol, sizeof(T) * static_cast<std::size_t>(c1 - c0));
     std::fill(dst, dst + c0, fill);
-    std::memcpy(dst + c0, src + c0 + dcol, sizeof(T) * static_cast<std::size_t>(c1 - c0));
     std::fill(dst + c1, dst + w, fill);
-  }
-  a.swap(scratch);
+  });
 }
 
 void CellGrid::shift(int dcol, int drow) {
   if (dcol == 0 && drow == 0) return;
-  shiftArray(p_unknown, scratch4_[0], dcol, drow, 1.0f);
-  shiftArray(p_free, scratch4_[0], dcol, drow, 0.0f);
-  shiftArray(p_static, scratch4_[0], dcol, drow, 0.0f);
-  shiftArray(p_dynamic, scratch4_[0], dcol, drow, 0.0f);
-  shiftArray(free_run, scratch_u8_, dcol, drow, std::uint8_t{0});
-  shiftArray(static_run, scratch_u8_, dcol, drow, std::uint8_t{0});
-  shiftArray(free_before, scratch_u8_, dcol, drow, std::uint8_t{0});
+  shiftArray(p_unknown, dcol, drow, 1.0f);
+  shiftArray(p_free, dcol, drow, 0.0f);
+  shiftArray(p_static, dcol, drow, 0.0f);
+  shiftArray(p_dynamic, dcol, drow, 0.0f);
+  shiftArray(free_run, dcol, drow, std::uint8_t{0});
+  shiftArray(static_run, dcol, drow, std::uint8_t{0});
+  shiftArray(free_before, dcol, drow, std::uint8_t{0});
   if (!last_occupied_us.empty()) {
-    shiftArray(last_occupied_us, scratch_i64_, dcol, drow, kNeverUs);
-    shiftArray(last_occupied_vr, scratch4_[0], dcol, drow, 0.0f);
+    shiftArray(last_occupied_us, dcol, drow, kNeverUs);
+    shiftArray(last_occupied_vr, dcol, drow, 0.0f);
   }
 }
 
@@ -123,51 +129,46 @@ void CellGrid::decayAndShift(float uf, float us, float ud, int dcol, int drow) {
     decay(uf, us, ud);
     return;
   }
-  // One pass: read the old cell (c + dcol, r + drow), decay it exactly as decay() does, write the
-  // new cell; entering cells are unknown. Same values as decay() followed by shift().
+  // One pass, in place: read the old cell (c + dcol, r + drow), decay it exactly as decay() does,
+  // write the new cell; entering cells are unknown. Same values as decay() followed by shift().
+  // Rows in forRows() order; the source and destination rows differ when drow != 0, and for
+  // drow == 0 the source span is copied to a row buffer first (decayRow's arrays do not overlap).
   const int w = width_, h = height_;
   const int c0 = std::max(0, -dcol);
   const int c1 = std::min(w, w - dcol);
-  for (int r = 0; r < h; ++r) {
+  float* const arr[4] = {p_unknown.data(), p_free.data(), p_static.data(), p_dynamic.data()};
+  const float fills[4] = {1.0f, 0.0f, 0.0f, 0.0f};
+  const std::size_t len = c1 > c0 ? static_cast<std::size_t>(c1 - c0) : 0;
+  forRows(h, drow, [&](int r) {
     const std::size_t row = static_cast<std::size_t>(r) * w;
-    float* du = scratch4_[0].data() + row;
-    float* df = scratch4_[1].data() + row;
-    float* ds = scratch4_[2].data() + row;
-    float* dd = scratch4_[3].data() + row;
     const int src_r = r + drow;
     if (src_r < 0 || src_r >= h || c1 <= c0) {
-      std::fill(du, du + w, 1.0f);
-      std::fill(df, df + w, 0.0f);
-      std::fill(ds, ds + w, 0.0f);
-      std::fill(dd, dd + w, 0.0f);
-      continue;
+      for (int k = 0; k < 4; ++k) std::fill(arr[k] + row, arr[k] + row + w, fills[k]);
+      return;
     }
-    const std::size_t src = static_cast<std::size_t>(src_r) * w + dcol;
-    const float* su = p_unknown.data() + src;
-    const float* sf = p_free.data() + src;
-    const float* ss = p_static.data() + src;
-    const float* sd = p_dynamic.data() + src;
-    std::fill(du, du + c0, 1.0f);
-    std::fill(df, df + c0, 0.0f);
-    std::fill(ds, ds + c0, 0.0f);
-    std::fill(dd, dd + c0, 0.0f);
-    decayRow(su + c0, sf + c0, ss + c0, sd + c0, du + c0, df + c0, ds + c0, dd + c0,
-             static_cast<std::size_t>(c1 - c0), uf, us, ud);
-    std::fill(du + c1, du + w, 1.0f);
-    std::fill(df + c1, df + w, 0.0f);
-    std::fill(ds + c1, ds + w, 0.0f);
-    std::fill(dd + c1, dd + w, 0.0f);
-  }
-  p_unknown.swap(scratch4_[0]);
-  p_free.swap(scratch4_[1]);
-  p_static.swap(scratch4_[2]);
-  p_dynamic.swap(scratch4_[3]);
-  shiftArray(free_run, scratch_u8_, dcol, drow, std::uint8_t{0});
-  shiftArray(static_run, scratch_u8_, dcol, drow, std::uint8_t{0});
-  shiftArray(free_before, scratch_u8_, dcol, drow, std::uint8_t{0});
+    const std::size_t src = static_cast<std::size_t>(src_r) * w + dcol + c0;
+    const float* s[4];
+    for (int k = 0; k < 4; ++k) {
+      if (drow == 0) {
+        std::memcpy(row_tmp_[k].data(), arr[k] + src, sizeof(float) * len);
+        s[k] = row_tmp_[k].data();
+      } else {
+        s[k] = arr[k] + src;
+      }
+    }
+    decayRow(s[0], s[1], s[2], s[3], arr[0] + row + c0, arr[1] + row + c0, arr[2] + row + c0,
+             arr[3] + row + c0, len, uf, us, ud);
+    for (int k = 0; k < 4; ++k) {
+      std::fill(arr[k] + row, arr[k] + row + c0, fills[k]);
+      std::fill(arr[k] + row + c1, arr[k] + row + w, fills[k]);
+    }
+  });
+  shiftArray(free_run, dcol, drow, std::uint8_t{0});
+  shiftArray(static_run, dcol, drow, std::uint8_t{0});
+  shiftArray(free_before, dcol, drow, std::uint8_t{0});
   if (!last_occupied_us.empty()) {
-    shiftArray(last_occupied_us, scratch_i64_, dcol, drow, kNeverUs);
-    shiftArray(last_occupied_vr, scratch4_[0], dcol, drow, 0.0f);
+    shiftArray(last_occupied_us, dcol, drow, kNeverUs);
+    shiftArray(last_occupied_vr, dcol, drow, 0.0f);
   }
 }
 

@@ -39,8 +39,8 @@ class CellGrid {
   /// Every cell unknown (P(unk) = 1), history cleared.
   void fillUnknown();
   /// Moves the content so that new cell (c, r) holds old cell (c + dcol, r + drow); cells that
-  /// enter the window are unknown with an empty history. Reuses a scratch buffer (no allocation
-  /// once warmed up).
+  /// enter the window are unknown with an empty history. In place (no second buffer, no
+  /// allocation).
   void shift(int dcol, int drow);
   /// Eq. 17 for cells without velocity information (the transition to unknown over one step:
   /// free/static/dynamic -> unknown with probabilities uf/us/ud) applied to every cell.
@@ -73,12 +73,10 @@ class CellGrid {
 
  private:
   template <typename T>
-  void shiftArray(std::vector<T>& a, std::vector<T>& scratch, int dcol, int drow, T fill);
+  void shiftArray(std::vector<T>& a, int dcol, int drow, T fill);
   int width_ = 0;
   int height_ = 0;
-  std::vector<float> scratch4_[4];
-  std::vector<std::uint8_t> scratch_u8_;
-  std::vector<std::int64_t> scratch_i64_;
+  std::vector<float> row_tmp_[4];  ///< one row per state array (decayAndShift with drow == 0)
 };
 
 }  // namespace rdogm::dogm
