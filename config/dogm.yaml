@@ -72,3 +72,6 @@ time:
   max_gap_s: 1.0                 # a larger forward jump between scans resets the filter
   max_detections: 20000          # larger scans are decimated deterministically (counted in the result)
   min_state_probability: 0.0001  # floor of every state after an update (keeps cells responsive)
+
+compute:
+  threads: 1                     # 2: the prediction runs on a second thread beside the ISM (same results; dogm_node / dogm_eval --threads)

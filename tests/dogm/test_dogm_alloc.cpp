@@ -4,6 +4,7 @@
 // a three-radar sequence and on the dogm_bench scene.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cstdlib>
 #include <new>
 #include <string>
@@ -19,8 +20,9 @@
 #endif
 
 namespace {
-long g_allocs = 0;
-bool g_counting = false;
+// atomic: with compute.threads 2 the prediction thread's allocations are counted too
+std::atomic<long> g_allocs{0};
+std::atomic<bool> g_counting{false};
 }  // namespace
 
 void* operator new(std::size_t n) {
@@ -65,7 +67,7 @@ TEST(DogmAllocation, CounterSeesAllocations) {
   g_counting = true;
   std::vector<int>* v = new std::vector<int>(100);
   g_counting = false;
-  EXPECT_EQ(g_allocs, 2);  // the vector object and its buffer
+  EXPECT_EQ(g_allocs.load(), 2);  // the vector object and its buffer
   delete v;
 }
 
@@ -88,7 +90,7 @@ void expectNoAllocationOnReplay(const DogmParams& params, const std::vector<Rada
     f.snapshot(snap);
   }
   g_counting = false;
-  EXPECT_EQ(g_allocs, 0) << "heap allocations in " << seq.size() << " warm updates";
+  EXPECT_EQ(g_allocs.load(), 0) << "heap allocations in " << seq.size() << " warm updates";
   EXPECT_EQ(ok, seq.size());
   EXPECT_EQ(f.numParticles(), particles_first);  // the replay is the same run
 }
@@ -118,6 +120,16 @@ TEST_P(DogmAllocationMode, BenchSceneCyclesDoNotAllocate) {
   std::vector<RadarScanData> seq;
   for (long k = 0; k < 5 * 60; ++k) seq.push_back(scene.scan(k));
   expectNoAllocationOnReplay(params(), seq);
+}
+
+// compute.threads 2: the hand-over to the prediction thread allocates nothing either.
+TEST_P(DogmAllocationMode, TwoThreadsBenchSceneCyclesDoNotAllocate) {
+  bench::Scene scene(2, 1000);
+  std::vector<RadarScanData> seq;
+  for (long k = 0; k < 5 * 30; ++k) seq.push_back(scene.scan(k));
+  DogmParams p = params();
+  p.compute.threads = 2;
+  expectNoAllocationOnReplay(p, seq);
 }
 
 INSTANTIATE_TEST_SUITE_P(BothModes, DogmAllocationMode,

@@ -699,6 +699,36 @@ TEST(DogmFilter, SameSeedGivesIdenticalResultDifferentSeedDifferentParticles) {
   EXPECT_EQ(a.particles().vx_mps, b.particles().vx_mps);
 }
 
+TEST(DogmFilter, TwoThreadsGiveTheResultOfOneBitForBit) {
+  // compute.threads 2 runs the prediction beside the ISM. The shipped config (the hold, the
+  // Dynablox neighbour rule and the fitted births on), the ego driving and turning (grid shifts),
+  // three radars: cells, history and particles equal to one thread's, bit for bit.
+  DogmParams p = DogmParams::fromYamlFile(std::string(RDOGM_CONFIG_DIR) + "/dogm.yaml");
+  p.compute.threads = 1;
+  DogmFilter one(p, 21);
+  p.compute.threads = 2;
+  DogmFilter two(p, 21);
+  runMultiSensor(one, false);
+  runMultiSensor(two, false);
+  ASSERT_GT(two.numParticles(), 100u);
+  const CellGrid &a = one.cells(), &b = two.cells();
+  EXPECT_EQ(a.p_unknown, b.p_unknown);
+  EXPECT_EQ(a.p_free, b.p_free);
+  EXPECT_EQ(a.p_static, b.p_static);
+  EXPECT_EQ(a.p_dynamic, b.p_dynamic);
+  EXPECT_EQ(a.free_run, b.free_run);
+  EXPECT_EQ(a.static_run, b.static_run);
+  EXPECT_EQ(a.free_before, b.free_before);
+  EXPECT_EQ(a.last_occupied_us, b.last_occupied_us);
+  EXPECT_EQ(one.particles().x_m, two.particles().x_m);
+  EXPECT_EQ(one.particles().vy_mps, two.particles().vy_mps);
+  EXPECT_EQ(one.particles().weight, two.particles().weight);
+  // and a different seed does differ (the comparison above can fail)
+  DogmFilter other(p, 22);
+  runMultiSensor(other, false);
+  EXPECT_NE(one.particles().x_m, other.particles().x_m);
+}
+
 TEST(DogmFilter, SnapshotCarriesGeometryStateAndVelocityStatistics) {
   DogmFilter f(DogmParams::defaults(), 1);
   const SensorMount m = frontRadar(4);

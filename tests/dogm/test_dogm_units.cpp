@@ -804,6 +804,9 @@ TEST(Config, BadValuesAreRefusedNamingTheKey) {
   EXPECT_NE(errorOf("gird: {size_m: 3}").find("gird"), std::string::npos);
   EXPECT_NE(errorOf("grid: 5").find("grid"), std::string::npos);
   EXPECT_NE(errorOf("time: {max_gap_s: .nan}").find("time.max_gap_s"), std::string::npos);
+  EXPECT_NE(errorOf("compute: {threads: 3}").find("compute.threads"), std::string::npos);
+  EXPECT_NE(errorOf("compute: {threads: 0}").find("compute.threads"), std::string::npos);
+  EXPECT_EQ(errorOf("compute: {threads: 2}"), "");
   EXPECT_EQ(errorOf("grid: {size_m: 50}"), "");
   EXPECT_THROW(DogmParams::fromYamlFile("/nonexistent/dogm.yaml"), ConfigError);
 }

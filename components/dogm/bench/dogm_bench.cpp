@@ -20,19 +20,21 @@ using bench::Scene;
 constexpr int kPaperTargets = 2;   // steady state about 10k particles
 constexpr int kLargeTargets = 10;  // about 100k particles
 
-/// The config as is, with another grid size and (when > 0) another particle cap.
-DogmParams paramsFor(double size_m, std::uint32_t max_particles = 0) {
+/// The config as is, with another grid size, (when > 0) another particle cap and (when > 0)
+/// another compute.threads.
+DogmParams paramsFor(double size_m, std::uint32_t max_particles = 0, int threads = 0) {
   DogmParams p = DogmParams::fromYamlFile(RDOGM_BENCH_CONFIG);
   p.grid.size_m = size_m;
   if (max_particles > 0) p.particles.max_particles = max_particles;
+  if (threads > 0) p.compute.threads = threads;
   return p;
 }
 
 /// Warm state; the scans to come are generated outside the timed region.
 struct Fixture {
   Fixture(double size_m, int targets, int dets_per_cycle, int warm_cycles = 40,
-          std::uint32_t max_particles = 0)
-      : scene(targets, dets_per_cycle), filter(paramsFor(size_m, max_particles), 7) {
+          std::uint32_t max_particles = 0, int threads = 0)
+      : scene(targets, dets_per_cycle), filter(paramsFor(size_m, max_particles, threads), 7) {
     const long warm = 5L * warm_cycles;
     for (long k = 0; k < warm; ++k) filter.update(scene.scan(k));
     next = warm;
@@ -56,8 +58,8 @@ void reportState(benchmark::State& st, const Fixture& f, double dets) {
 // One full cycle = five scans (one per radar). With `groups`, the filter's own step times per
 // cycle (ms, wall, summed over the five scans) and the measured cells become counters.
 void runCycle(benchmark::State& st, double size_m, int targets, int dets_per_cycle,
-              std::uint32_t max_particles = 0, bool groups = false) {
-  Fixture f(size_m, targets, dets_per_cycle, 40, max_particles);
+              std::uint32_t max_particles = 0, bool groups = false, int threads = 0) {
+  Fixture f(size_m, targets, dets_per_cycle, 40, max_particles, threads);
   double dets = 0.0, n = 0.0, meas = 0.0;
   StepTimes t;
   for (auto _ : st) {
@@ -87,8 +89,15 @@ void runCycle(benchmark::State& st, double size_m, int targets, int dets_per_cyc
   }
 }
 
-void BM_Cycle_Paper(benchmark::State& st) { runCycle(st, 100.0, kPaperTargets, 1000); }
-void BM_Cycle_Large(benchmark::State& st) { runCycle(st, 200.0, kLargeTargets, 1000); }
+void BM_Cycle_Paper(benchmark::State& st) { runCycle(st, 100.0, kPaperTargets, 1000, 0, true); }
+void BM_Cycle_Large(benchmark::State& st) { runCycle(st, 200.0, kLargeTargets, 1000, 0, true); }
+// compute.threads 2 (the prediction beside the ISM; the same results): wall time is the measure.
+void BM_Cycle_Paper_Threads2(benchmark::State& st) {
+  runCycle(st, 100.0, kPaperTargets, 1000, 0, true, 2);
+}
+void BM_Cycle_Large_Threads2(benchmark::State& st) {
+  runCycle(st, 200.0, kLargeTargets, 1000, 0, true, 2);
+}
 
 // The bandwidth floor: a plain copy of one full per-cell state (four float arrays + three u8
 // history arrays) of the paper grid.
@@ -271,6 +280,13 @@ BENCHMARK(BM_Cycle_Paper)
 BENCHMARK(BM_Cycle_Large)
     ->Name("BM_Cycle_Large_Fixed10")
     ->Iterations(10)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Cycle_Paper_Threads2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Cycle_Large_Threads2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Cycle_Paper_Threads2)
+    ->Name("BM_Cycle_Paper_Threads2_Fixed20")
+    ->Iterations(20)
+    ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GridStateCopy_Paper)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Step_Prediction)->UseManualTime()->Unit(benchmark::kMillisecond);

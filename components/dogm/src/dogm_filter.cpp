@@ -3,7 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
 #include <sstream>
+#include <thread>
+#include <utility>
 
 #include "cell_kernels.hpp"
 #include "clones.hpp"
@@ -62,6 +67,77 @@ std::string checkMount(const SensorMount& m) {
 
 }  // namespace
 
+// compute.threads 2: predict() of a scan on a second thread while the calling thread prepares the
+// detections and computes the ISM. The two touch disjoint state: predict() writes the cells, the
+// particles, the generator and its own scratch; the detection side and the ISM write dets_,
+// det_index_, meas_ and the ISM's buffers; both only read the parameters and the geometry (set by
+// followEgo() before the start). So the result is that of one thread, bit for bit.
+class DogmFilter::PredictWorker {
+ public:
+  explicit PredictWorker(DogmFilter& f) : f_(f), thread_([this] { loop(); }) {}
+  ~PredictWorker() {
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+  }
+  void start(double dt_s, int dcol, int drow) {
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      dt_s_ = dt_s;
+      dcol_ = dcol;
+      drow_ = drow;
+      pending_ = true;
+    }
+    cv_.notify_all();
+  }
+  /// Waits for the prediction started last; returns its time (ms). Rethrows what it threw.
+  double wait() {
+    std::unique_lock<std::mutex> lock(m_);
+    cv_.wait(lock, [this] { return !pending_; });
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+    return ms_;
+  }
+
+ private:
+  void loop() {
+    std::unique_lock<std::mutex> lock(m_);
+    for (;;) {
+      cv_.wait(lock, [this] { return pending_ || stop_; });
+      if (stop_) return;
+      const double dt_s = dt_s_;
+      const int dcol = dcol_, drow = drow_;
+      lock.unlock();
+      const Clock::time_point t0 = Clock::now();
+      std::exception_ptr error;
+      try {
+        f_.predict(dt_s, dcol, drow);
+      } catch (...) {
+        error = std::current_exception();
+      }
+      const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+      lock.lock();
+      ms_ = ms;
+      error_ = error;
+      pending_ = false;
+      cv_.notify_all();
+    }
+  }
+
+  DogmFilter& f_;
+  std::mutex m_;
+  std::condition_variable cv_;
+  bool pending_ = false, stop_ = false;
+  double dt_s_ = 0.0, ms_ = 0.0;
+  int dcol_ = 0, drow_ = 0;
+  std::exception_ptr error_;
+  std::thread thread_;  // last: starts after the members above exist
+};
+
+DogmFilter::~DogmFilter() = default;
+
 DogmFilter::DogmFilter(const DogmParams& params, std::uint64_t seed)
     : p_(params),
       seed_(seed),
@@ -85,6 +161,7 @@ DogmFilter::DogmFilter(const DogmParams& params, std::uint64_t seed)
   meas_.reserve(static_cast<std::size_t>(n) * n);
   converted_flag_.assign(static_cast<std::size_t>(n) * n, 0);
   reset();
+  if (p_.compute.threads >= 2) worker_ = std::make_unique<PredictWorker>(*this);
 }
 
 void DogmFilter::reset() {
@@ -136,7 +213,7 @@ void DogmFilter::followEgo(const EgoState& ego, int& dcol, int& drow) {
   drow = static_cast<int>(std::clamp(dr, -lim, lim));
 }
 
-void DogmFilter::predict(double dt_s, const EgoState& ego) {
+void DogmFilter::predict(double dt_s, int dcol, int drow) {
   const auto& pp = p_.particles;
   // Eq. 17 in cells without particles: no velocity information, P(v != 0) = P(v = 0) = 0.
   const OccupancyPrediction::Decay decay = prediction_.decay(dt_s);
@@ -160,8 +237,6 @@ void DogmFilter::predict(double dt_s, const EgoState& ego) {
   }
   // The grid follows the ego vehicle (whole cells). The shift is fused with the eq. 17 pass: one
   // read and one write of the four arrays instead of two of each.
-  int dcol = 0, drow = 0;
-  followEgo(ego, dcol, drow);
   if (dcol != 0 || drow != 0) {
     if (dt_s > 0.0) {
       cells_.decayAndShift(uf, us, ud, dcol, drow);
@@ -569,9 +644,28 @@ UpdateResult DogmFilter::update(const RadarScanData& scan) {
   }
   r.dt_s = dt_s;
 
-  // 5) prediction to the scan time (eq. 17, particle motion), grid following the ego.
-  predict(dt_s, ego);
-  r.time.predict_ms = msSince(t_step);
+  // 5) prediction to the scan time (eq. 17, particle motion), grid following the ego; with
+  // compute.threads 2 on the worker, beside the detections and the ISM below.
+  int dcol = 0, drow = 0;
+  followEgo(ego, dcol, drow);
+  // Should the detection side throw (allocation failure), the prediction is waited for first.
+  struct WaitOnUnwind {
+    PredictWorker* w;
+    ~WaitOnUnwind() {
+      if (!w) return;
+      try {
+        w->wait();
+      } catch (...) {  // the first exception is the one that propagates
+      }
+    }
+  } wait_on_unwind{nullptr};
+  if (worker_) {
+    worker_->start(dt_s, dcol, drow);
+    wait_on_unwind.w = worker_.get();
+  } else {
+    predict(dt_s, dcol, drow);
+    r.time.predict_ms = msSince(t_step);
+  }
 
   // Measurements in the world frame (eqs. 1, 4, 10-11).
   const SensorPose pose = sensorWorldPose(ego, scan.sensor);
@@ -587,6 +681,10 @@ UpdateResult DogmFilter::update(const RadarScanData& scan) {
     ray_ism_.compute(geom_, pose, scan.sensor, dets_, meas_);
   }
   r.measured_cells = meas_.size();
+  if (worker_) {
+    wait_on_unwind.w = nullptr;
+    r.time.predict_ms = worker_->wait();
+  }
   r.time.ism_ms = msSince(t_step);
   // 2) cell states (eqs. 5-12), 3) measurement grid correction (eq. 14), Bayesian update, false
   // static detection: one pass over the measured cells

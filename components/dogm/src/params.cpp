@@ -228,6 +228,14 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root) {
     m.get("min_state_probability", p.time.min_state_probability);
     m.finish();
   }
+  {
+    MapReader m(r.sub("compute"), "compute");
+    long long threads = p.compute.threads;
+    m.get("threads", threads);
+    if (threads < 1 || threads > 2) fail("compute.threads", "must be 1 or 2");
+    p.compute.threads = static_cast<int>(threads);
+    m.finish();
+  }
   r.finish();
   p.validate();
   return p;
@@ -336,6 +344,7 @@ void DogmParams::validate() const {
   requireRange("time.max_gap_s", time.max_gap_s, 0.0, 1e6, true);
   if (time.max_detections < 1) fail("time.max_detections", "must be at least 1");
   requireRange("time.min_state_probability", time.min_state_probability, 0.0, 0.01);
+  if (compute.threads < 1 || compute.threads > 2) fail("compute.threads", "must be 1 or 2");
 }
 
 }  // namespace rdogm::dogm

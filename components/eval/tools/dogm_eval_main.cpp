@@ -72,6 +72,7 @@ struct Options {
   int render_ppc = 2;
   double gt_window_s = 0.5;
   std::uint64_t seed = 1;
+  int threads = 0;  // 0: the config's compute.threads
   bool quiet = false;
   bool details = false;
 };
@@ -267,6 +268,10 @@ int run(const Options& opt) {
     params.applyMode(dogm::Mode::kHsbofRs);
   } else if (!opt.mode.empty()) {
     throw InputError("--mode must be radar_centric or hsbof_rs (got '" + opt.mode + "')");
+  }
+  if (opt.threads != 0) {
+    if (opt.threads < 1 || opt.threads > 2) throw InputError("--threads must be 1 or 2");
+    params.compute.threads = opt.threads;
   }
   params.validate();
   const dogm::ObjectParams oparams = dogm::ObjectParams::fromYamlFile(
@@ -611,6 +616,8 @@ int main(int argc, char** argv) {
                  "score this objects.csv instead of running the DOGM");
   app.add_option("--gt-window", opt.gt_window_s, "ground-truth window in seconds (default 0.5)");
   app.add_option("--seed", opt.seed, "DOGM random seed (default 1)");
+  app.add_option("--threads", opt.threads,
+                 "compute.threads override: 2 runs the prediction beside the ISM (same results)");
   app.add_flag("--render", opt.render, "write frames/*.png");
   app.add_option("--render-every", opt.render_every, "render every k-th frame (default 10)");
   app.add_option("--render-crop", opt.render_crop_m,

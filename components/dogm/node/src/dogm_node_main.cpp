@@ -268,6 +268,11 @@ int main(int argc, char** argv) {
   app.add_option("--objects-config", objects_config, "object extraction parameters (YAML)");
   app.add_option("--mode", mode, "override the config's mode")
       ->check(CLI::IsMember({"radar_centric", "hsbof_rs"}));
+  std::optional<int> threads;
+  app.add_option("--threads", threads,
+                 "override the config's compute.threads: 2 runs the prediction beside the ISM "
+                 "(same results)")
+      ->check(CLI::Range(1, 2));
   app.add_option("--domain", domain, "DDS domain id (default: ROS_DOMAIN_ID, else 0)");
   app.add_option("--profiles", profiles, "Fast DDS XML profiles file");
   std::string secure_dir;
@@ -302,6 +307,7 @@ int main(int argc, char** argv) {
       params.applyMode(mode == "hsbof_rs" ? rdogm::dogm::Mode::kHsbofRs
                                           : rdogm::dogm::Mode::kRadarCentric);
     }
+    if (threads) params.compute.threads = *threads;
     params.validate();
   } catch (const std::exception& e) {
     return fail(e.what());

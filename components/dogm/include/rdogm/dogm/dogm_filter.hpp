@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include "rdogm/common/types.hpp"
@@ -31,8 +32,10 @@ const char* statusName(UpdateStatus s);
 
 /// Wall time of the steps of one update, milliseconds.
 struct StepTimes {
-  double predict_ms = 0.0;    ///< eq. 17, particle motion, grid shift, re-bucketing
-  double ism_ms = 0.0;        ///< detections to world, RCS, inverse sensor model (eqs. 1-4, 10-11)
+  double predict_ms = 0.0;  ///< eq. 17, particle motion, grid shift, re-bucketing
+  /// Detections to world, RCS, inverse sensor model (eqs. 1-4, 10-11). With compute.threads 2
+  /// the prediction runs at the same time on the second thread; this then includes waiting for it.
+  double ism_ms = 0.0;
   double state_ms = 0.0;      ///< eqs. 5-12, correction eq. 14, update, Dynablox
   double particles_ms = 0.0;  ///< eq. 16, births, normalisation and resampling
   double total_ms = 0.0;
@@ -58,6 +61,9 @@ struct UpdateResult {
 class DogmFilter {
  public:
   explicit DogmFilter(const DogmParams& params, std::uint64_t seed = 1);
+  ~DogmFilter();
+  DogmFilter(const DogmFilter&) = delete;
+  DogmFilter& operator=(const DogmFilter&) = delete;
 
   /// One scan of one sensor at its own timestamp: predict to it, update with it. Never throws on
   /// bad data; the status says what happened.
@@ -83,7 +89,8 @@ class DogmFilter {
 
  private:
   void initAt(const EgoState& ego);
-  void predict(double dt_s, const EgoState& ego);
+  /// Eq. 17, grid shift by (dcol, drow) (followEgo() computed it), particle motion, re-bucketing.
+  void predict(double dt_s, int dcol, int drow);
   void followEgo(const EgoState& ego, int& dcol, int& drow);
   void prepareDetections(const RadarScanData& scan, const SensorPose& pose, UpdateResult& r);
   void updateParticleWeights(const SensorPose& pose, double vr_std_mps);
@@ -117,6 +124,9 @@ class DogmFilter {
   StateCorrection correction_;
   FalseStaticDetector dynablox_;
   OccupancyPrediction prediction_;
+  /// compute.threads 2: the thread that runs predict() during the ISM.
+  class PredictWorker;
+  std::unique_ptr<PredictWorker> worker_;
 
   // scratch (reused every cycle)
   std::vector<std::int32_t> prev_particle_cells_;

@@ -115,6 +115,14 @@ struct TimeParams {
       1e-4;  ///< no state of a cell drops below this (keeps it responsive)
 };
 
+/// How the filter uses the CPU (results do not depend on it).
+struct ComputeParams {
+  /// 1: everything on the calling thread. 2: the prediction of a scan (eq. 17, grid shift,
+  /// particle motion) runs on a second thread while the calling thread computes the detections
+  /// and the inverse sensor model; the same results bit for bit.
+  int threads = 1;
+};
+
 struct DogmParams {
   Mode mode = Mode::kRadarCentric;
   GridParams grid;
@@ -125,6 +133,7 @@ struct DogmParams {
   ParticleParams particles;
   PredictionParams prediction;
   TimeParams time;
+  ComputeParams compute;
 
   /// The paper's values, radar-centric mode.
   static DogmParams defaults();
