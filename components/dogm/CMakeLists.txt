@@ -2,6 +2,7 @@
 add_library(rdogm_dogm_core
   src/params.cpp
   src/cell_grid.cpp
+  src/state_block.cpp
   src/detections.cpp
   src/ism.cpp
   src/cell_state_model.cpp

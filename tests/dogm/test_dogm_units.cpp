@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <random>
 
 #include "rdogm/dogm/cell_grid.hpp"
 #include "rdogm/dogm/cell_state_model.hpp"
@@ -15,6 +16,9 @@
 #include "rdogm/dogm/probability.hpp"
 #include "rdogm/dogm/state_correction.hpp"
 #include "synthetic_radar.hpp"
+// internal (components/dogm/src): the vectorised state arithmetic against the scalar kernels
+#include "cell_kernels.hpp"
+#include "state_block.hpp"
 
 namespace rdogm::dogm {
 namespace {
@@ -384,6 +388,69 @@ TEST(CellGrid, InPlaceShiftsMatchACopyingReferenceInEveryDirection) {
           EXPECT_EQ(d.p_dynamic[n], in ? decayed.p_dynamic[o] : 0.0f);
         }
       }
+    }
+  }
+}
+
+TEST(StateBlock, FourCellArithmeticEqualsTheScalarKernelsBitForBit) {
+  // block::masses / block::combine (AVX2 four cells at a time where the CPU has it, the scalar
+  // kernels for the rest) against kernel::massesOf / kernel::combine cell by cell: every class
+  // (and an out-of-range one: the unknown branch), f_d 0 and > 0, RCS 0..1, weights, priors at the
+  // floor and zero, Yager, Dempster and a mix, min_p 0.
+  std::mt19937 gen(5);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  for (const double ctu : {1.0, 0.0, 0.3}) {
+    for (const double min_p : {1e-4, 0.0}) {
+      StateParams sp;
+      sp.free_mass_max = ctu == 0.3 ? 0.7 : 1.0;
+      const int n = 203;  // not a multiple of four: the scalar tail runs too
+      MeasurementGrid meas;
+      meas.reserve(n);
+      block::Scratch s{};
+      std::vector<float> prior(4 * n);
+      for (int i = 0; i < n; ++i) {
+        const int cls = i % 7 == 6 ? 3 : i % 3;
+        meas.push(i, static_cast<MeasClass>(cls), i % 5 == 0 ? -1 : i, 1.0f,
+                  i % 4 == 0 ? 0.6f : 1.0f);
+        s.f[i] = i % 5 == 0 ? 0.0 : 0.4 * u01(gen);
+        s.pm[i] = i % 5 == 0 ? 0.0 : u01(gen);
+        s.r[i] = i % 5 == 0 ? 1.0 : (i % 11 == 0 ? 0.0 : u01(gen));
+        float q[4] = {static_cast<float>(u01(gen)), static_cast<float>(u01(gen)),
+                      i % 9 == 0 ? 0.0f : static_cast<float>(u01(gen)),
+                      i % 13 == 0 ? 1e-4f : static_cast<float>(u01(gen))};
+        const float sum = q[0] + q[1] + q[2] + q[3];
+        for (int k = 0; k < 4; ++k) prior[4 * i + k] = q[k] / sum;
+        s.pu[i] = prior[4 * i];
+        s.pf[i] = prior[4 * i + 1];
+        s.ps[i] = prior[4 * i + 2];
+        s.pd[i] = prior[4 * i + 3];
+      }
+      block::masses(sp, meas, 0, n, s);
+      std::vector<float> mass(4 * n);
+      for (int i = 0; i < n; ++i) {
+        float m[4];
+        kernel::massesOf(s.f[i], meas.cls[i], s.pm[i], s.r[i], s.ps[i], s.pd[i], meas.weight[i],
+                         sp.free_mass_max, m);
+        SCOPED_TRACE(::testing::Message() << "cell " << i << " ctu " << ctu);
+        ASSERT_EQ(meas.m_u[i], m[kU]);
+        ASSERT_EQ(meas.m_f[i], m[kF]);
+        ASSERT_EQ(meas.m_s[i], m[kS]);
+        ASSERT_EQ(meas.m_d[i], m[kD]);
+      }
+      block::combine(meas, 0, n, s, min_p, ctu);
+      int conflicting = 0;
+      for (int i = 0; i < n; ++i) {
+        const State4 p = {prior[4 * i], prior[4 * i + 1], prior[4 * i + 2], prior[4 * i + 3]};
+        const State4 m = {meas.m_u[i], meas.m_f[i], meas.m_s[i], meas.m_d[i]};
+        const State4 o = kernel::combine(p, m, min_p, ctu);
+        conflicting += p[kU] * m[kU] + p[kF] * (m[kF] + m[kU]) + p[kU] * m[kF] < 0.99;
+        SCOPED_TRACE(::testing::Message() << "cell " << i << " ctu " << ctu);
+        ASSERT_EQ(s.pu[i], static_cast<float>(o[kU]));
+        ASSERT_EQ(s.pf[i], static_cast<float>(o[kF]));
+        ASSERT_EQ(s.ps[i], static_cast<float>(o[kS]));
+        ASSERT_EQ(s.pd[i], static_cast<float>(o[kD]));
+      }
+      EXPECT_GT(conflicting, n / 4);  // the conflict branches were taken
     }
   }
 }

@@ -34,17 +34,16 @@ inline std::array<double, 2> occupiedSplit(double f_d, double p_moving, double p
   return {p_static, p_dyn};
 }
 
-/// The paper's vector P of one measured cell (CellStateModel::cellVector documents it).
-inline State4 cellVector(double sigma_d_m, MeasClass cls, double d_m, double p_moving,
-                         const State4& prior) {
-  const double f = fd(d_m, sigma_d_m);  // eqs. 5-6
+/// The paper's vector P of one measured cell (CellStateModel::cellVector documents it), from f_d.
+inline State4 cellVectorF(double f, MeasClass cls, double p_moving, double prior_static,
+                          double prior_dyn) {
   switch (cls) {
     case MeasClass::kFree: {
       const double pf = 1.0 - f;  // eq. 7
       return {1.0 - pf, pf, 0.0, 0.0};
     }
     case MeasClass::kOccupied: {
-      const auto sd = occupiedSplit(f, p_moving, prior[kS], prior[kD]);  // eqs. 8-9
+      const auto sd = occupiedSplit(f, p_moving, prior_static, prior_dyn);  // eqs. 8-9
       return {std::max(0.0, 1.0 - sd[0] - sd[1]), 0.0, sd[0], sd[1]};
     }
     case MeasClass::kUnknown:
@@ -53,6 +52,12 @@ inline State4 cellVector(double sigma_d_m, MeasClass cls, double d_m, double p_m
       return {pu, 0.0, f * (1.0 - p_moving), f * p_moving};
     }
   }
+}
+
+/// The same from the distance (eqs. 5-6).
+inline State4 cellVector(double sigma_d_m, MeasClass cls, double d_m, double p_moving,
+                         const State4& prior) {
+  return cellVectorF(fd(d_m, sigma_d_m), cls, p_moving, prior[kS], prior[kD]);
 }
 
 /// Eq. 12 literally: r * P + (1 - r) * [0.5 0.5 0.5 0.5].
@@ -74,6 +79,21 @@ inline State4 toMass(const State4& q) {
   return m;
 }
 
+/// Eq. 12 and the free-evidence bound from f_d and the cell's inputs: masses [U, F, S, D].
+inline void massesOf(double f, MeasClass cls, double p_moving, double rcs_n, double prior_static,
+                     double prior_dyn, double weight, double free_mass_max, float out[4]) {
+  const State4 pv = cellVectorF(f, cls, p_moving, prior_static, prior_dyn);
+  State4 m = toMass(blendRcs(pv, rcs_n));  // eq. 12
+  // A radar misses targets (p_detect < 1): free evidence of one scan is bounded, and implicit
+  // free space (a sector without any return) carries the ISM's weight for it.
+  if (m[kF] > 0.0) {
+    const double fm = m[kF] * free_mass_max * weight;
+    m[kU] += m[kF] - fm;
+    m[kF] = fm;
+  }
+  for (int k = 0; k < 4; ++k) out[k] = static_cast<float>(m[k]);
+}
+
 /// Eqs. 5-12 for entry k of the measurement grid: its masses m_u..m_d. det_p_moving: P(v_r != 0)
 /// per detection of the scan.
 inline void cellMasses(const StateParams& p, const float* det_p_moving, MeasurementGrid& meas,
@@ -86,20 +106,13 @@ inline void cellMasses(const StateParams& p, const float* det_p_moving, Measurem
     p_moving = det_p_moving[det];
     if (p.rcs_weighting) rcs_n = dets.rcs_norm[det];
   }
-  const State4 prior = {grid.p_unknown[c], grid.p_free[c], grid.p_static[c], grid.p_dynamic[c]};
-  const State4 pv = cellVector(p.sigma_d_m, meas.cls[k], meas.dist_m[k], p_moving, prior);
-  State4 m = toMass(blendRcs(pv, rcs_n));  // eq. 12
-  // A radar misses targets (p_detect < 1): free evidence of one scan is bounded, and implicit
-  // free space (a sector without any return) carries the ISM's weight for it.
-  if (m[kF] > 0.0) {
-    const double f = m[kF] * p.free_mass_max * meas.weight[k];
-    m[kU] += m[kF] - f;
-    m[kF] = f;
-  }
-  meas.m_u[k] = static_cast<float>(m[kU]);
-  meas.m_f[k] = static_cast<float>(m[kF]);
-  meas.m_s[k] = static_cast<float>(m[kS]);
-  meas.m_d[k] = static_cast<float>(m[kD]);
+  float m[4];
+  massesOf(fd(meas.dist_m[k], p.sigma_d_m), meas.cls[k], p_moving, rcs_n, grid.p_static[c],
+           grid.p_dynamic[c], meas.weight[k], p.free_mass_max, m);
+  meas.m_u[k] = m[kU];
+  meas.m_f[k] = m[kF];
+  meas.m_s[k] = m[kS];
+  meas.m_d[k] = m[kD];
 }
 
 /// Conjunctive combination (the public combine() documents it).

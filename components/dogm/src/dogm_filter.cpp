@@ -11,8 +11,8 @@
 #include <utility>
 
 #include "cell_kernels.hpp"
-#include "clones.hpp"
 #include "rdogm/dogm/probability.hpp"
+#include "state_block.hpp"
 
 namespace rdogm::dogm {
 
@@ -161,6 +161,7 @@ DogmFilter::DogmFilter(const DogmParams& params, std::uint64_t seed)
   meas_.reserve(static_cast<std::size_t>(n) * n);
   converted_flag_.assign(static_cast<std::size_t>(n) * n, 0);
   reset();
+  block_ = std::make_unique<block::Scratch>();
   if (p_.compute.threads >= 2) worker_ = std::make_unique<PredictWorker>(*this);
 }
 
@@ -545,13 +546,13 @@ void DogmFilter::birthParticles(const SensorPose& pose, std::int64_t t_us, doubl
   }
 }
 
-// Steps 2) and 3) for every measured cell, one cell after another: eqs. 5-12, the occupied hold,
-// eq. 14, the grid update and Radar-Dynablox (the kernels of CellStateModel::compute,
-// StateCorrection::apply, updateGrid and FalseStaticDetector::apply, in that order). No step
-// reads another cell's state that an earlier step of this pass writes (the Dynablox neighbour rule
-// writes only the free history, which only Dynablox reads), so the result is that of five passes.
-RDOGM_CLONES [[gnu::flatten]] void DogmFilter::stateStep(std::int64_t t_us, double vr_std_mps,
-                                                         UpdateResult& r) {
+// Steps 2) and 3) for every measured cell: eqs. 5-12, the occupied hold, eq. 14, the grid update
+// and Radar-Dynablox (the kernels of CellStateModel::compute, StateCorrection::apply, updateGrid
+// and FalseStaticDetector::apply, in that order per cell), in blocks of block::kSize cells whose
+// arithmetic runs four cells at a time (state_block.hpp). No step reads another cell's state that
+// an earlier step of this pass writes (the Dynablox neighbour rule writes only the free history,
+// which only Dynablox reads), so the result is that of five passes over the whole grid.
+void DogmFilter::stateStep(std::int64_t t_us, double vr_std_mps, UpdateResult& r) {
   state_model_.prepare(dets_, vr_std_mps);
   const float* det_p_moving = state_model_.detPMoving();
   // Radars miss targets: within state.occupied_hold_s of a scan that measured a cell occupied, a
@@ -563,34 +564,66 @@ RDOGM_CLONES [[gnu::flatten]] void DogmFilter::stateStep(std::int64_t t_us, doub
   std::int64_t* last = cells_.last_occupied_us.data();
   float* last_vr = cells_.last_occupied_vr.data();
   const bool correct = p_.correction.enabled, dynablox = p_.dynablox.enabled;
+  const bool rcs = p_.state.rcs_weighting;
+  const double sigma_d = p_.state.sigma_d_m;
   const double min_p = p_.time.min_state_probability;
   const double to_unknown = p_.state.conflict_to_unknown;
+  float* pu = cells_.p_unknown.data();
+  float* pf = cells_.p_free.data();
+  float* ps = cells_.p_static.data();
+  float* pd = cells_.p_dynamic.data();
+  block::Scratch& s = *block_;
   std::size_t held = 0, corrected = 0, converted = 0;
   const std::size_t n = meas_.size();
   prev_argmax_dyn_.resize(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::int32_t c = meas_.cell[k];
-    kernel::cellMasses(p_.state, det_p_moving, meas_, k, dets_, cells_);  // eqs. 5-12
-    if (meas_.cls[k] == MeasClass::kOccupied) {
-      last[c] = t_us;
-      const int j = meas_.det[k];
-      last_vr[c] = j >= 0 ? std::fabs(dets_.vr_mps[static_cast<std::size_t>(j)]) : 0.0f;
-    } else if (hold && meas_.m_f[k] > 0.0f && last[c] != CellGrid::kNeverUs &&
-               // t_us >= last[c] (earlier timestamps are refused): exact as unsigned
-               static_cast<std::uint64_t>(t_us) - static_cast<std::uint64_t>(last[c]) <= hold_us) {
-      meas_.m_u[k] += meas_.m_f[k];
-      meas_.m_f[k] = 0.0f;
-      // Not an observation either: Radar-Dynablox counts only cycles that observed the cell, and
-      // a held cell would otherwise count as static for the whole hold (one clutter return).
-      meas_.cls[k] = MeasClass::kUnknown;
-      ++held;
+  for (std::size_t k0 = 0; k0 < n; k0 += block::kSize) {
+    const int nb = static_cast<int>(std::min<std::size_t>(block::kSize, n - k0));
+    for (int i = 0; i < nb; ++i) {  // inputs of eqs. 5-12, the prior state
+      const std::size_t k = k0 + static_cast<std::size_t>(i);
+      const std::int32_t c = meas_.cell[k];
+      const int det = meas_.det[k];
+      s.f[i] = kernel::fd(meas_.dist_m[k], sigma_d);  // eqs. 5-6
+      s.pm[i] = det >= 0 ? det_p_moving[det] : 0.0;
+      s.r[i] = det >= 0 && rcs ? dets_.rcs_norm[static_cast<std::size_t>(det)] : 1.0;
+      s.pu[i] = pu[c];
+      s.pf[i] = pf[c];
+      s.ps[i] = ps[c];
+      s.pd[i] = pd[c];
     }
-    prev_argmax_dyn_[k] = cells_.argmax(c) == kD ? 1 : 0;
-    if (correct && kernel::correctCell(p_.correction, meas_, k, particles_)) ++corrected;  // eq. 14
-    kernel::updateCell(meas_, k, cells_, min_p, to_unknown);
-    if (dynablox && meas_.cls[k] != MeasClass::kUnknown && dynablox_.observe(cells_, c)) {
-      ++converted;
-      converted_.push_back(c);
+    block::masses(p_.state, meas_, k0, nb, s);  // eqs. 7-12
+    for (int i = 0; i < nb; ++i) {
+      const std::size_t k = k0 + static_cast<std::size_t>(i);
+      const std::int32_t c = meas_.cell[k];
+      if (meas_.cls[k] == MeasClass::kOccupied) {
+        last[c] = t_us;
+        const int j = meas_.det[k];
+        last_vr[c] = j >= 0 ? std::fabs(dets_.vr_mps[static_cast<std::size_t>(j)]) : 0.0f;
+      } else if (hold && meas_.m_f[k] > 0.0f && last[c] != CellGrid::kNeverUs &&
+                 // t_us >= last[c] (earlier timestamps are refused): exact as unsigned
+                 static_cast<std::uint64_t>(t_us) - static_cast<std::uint64_t>(last[c]) <=
+                     hold_us) {
+        meas_.m_u[k] += meas_.m_f[k];
+        meas_.m_f[k] = 0.0f;
+        // Not an observation either: Radar-Dynablox counts only cycles that observed the cell,
+        // and a held cell would otherwise count as static for the whole hold (one clutter return).
+        meas_.cls[k] = MeasClass::kUnknown;
+        ++held;
+      }
+      prev_argmax_dyn_[k] = argmax4(s.pu[i], s.pf[i], s.ps[i], s.pd[i]) == kD ? 1 : 0;
+      if (correct && kernel::correctCell(p_.correction, meas_, k, particles_)) ++corrected;
+    }
+    block::combine(meas_, k0, nb, s, min_p, to_unknown);  // the grid update
+    for (int i = 0; i < nb; ++i) {
+      const std::size_t k = k0 + static_cast<std::size_t>(i);
+      const std::int32_t c = meas_.cell[k];
+      pu[c] = s.pu[i];
+      pf[c] = s.pf[i];
+      ps[c] = s.ps[i];
+      pd[c] = s.pd[i];
+      if (dynablox && meas_.cls[k] != MeasClass::kUnknown && dynablox_.observe(cells_, c)) {
+        ++converted;
+        converted_.push_back(c);
+      }
     }
   }
   r.held_cells = held;

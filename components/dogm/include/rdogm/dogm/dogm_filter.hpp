@@ -21,6 +21,10 @@
 
 namespace rdogm::dogm {
 
+namespace block {
+struct Scratch;
+}
+
 enum class UpdateStatus {
   kOk,                    ///< scan used
   kEmptyScan,             ///< no usable detection: prediction and implicit free space only
@@ -127,6 +131,7 @@ class DogmFilter {
   /// compute.threads 2: the thread that runs predict() during the ISM.
   class PredictWorker;
   std::unique_ptr<PredictWorker> worker_;
+  std::unique_ptr<block::Scratch> block_;  ///< per-block inputs of the state step
 
   // scratch (reused every cycle)
   std::vector<std::int32_t> prev_particle_cells_;
