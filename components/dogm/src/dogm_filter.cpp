@@ -551,7 +551,8 @@ void DogmFilter::birthParticles(const SensorPose& pose, std::int64_t t_us, doubl
 // and FalseStaticDetector::apply, in that order per cell), in blocks of block::kSize cells whose
 // arithmetic runs four cells at a time (state_block.hpp). No step reads another cell's state that
 // an earlier step of this pass writes (the Dynablox neighbour rule writes only the free history,
-// which only Dynablox reads), so the result is that of five passes over the whole grid.
+// which only Dynablox reads), so the result is that of one pass per step over the measurement
+// grid.
 void DogmFilter::stateStep(std::int64_t t_us, double vr_std_mps, UpdateResult& r) {
   state_model_.prepare(dets_, vr_std_mps);
   const float* det_p_moving = state_model_.detPMoving();
