@@ -4,6 +4,8 @@
 // 2. Bad input (non-finite ego state, NaN detections, a timestamp going back, a 10 s gap): the
 //    node reports, skips, and goes on; every grid it publishes stays valid.
 // 3. Malformed CDR samples on rt/radar/scan (found by tests/fuzz): dropped, the node goes on.
+// 4. A lossless grid reader that stops taking (so stops acknowledging): the node's grid writes
+//    block and are reported; SIGTERM still stops it, the blocked grids given up and counted.
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -11,7 +13,9 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <regex>
 #include <string>
+#include <thread>
 
 #include "../common/process.hpp"
 #include "../dds/dds_test_util.hpp"
@@ -101,8 +105,10 @@ class DogmNode : public ::testing::Test {
 TEST_F(DogmNode, SimulatedCrossingCarGivesOneValidGridPerScanWithTheCarDynamic) {
   const std::string bin = RDOGM_BIN_DIR;
   const fs::path ds = dir_ / "ds";
-  ASSERT_EQ(std::system((bin + "/dogm_sim --scenario crossing_vehicle --sensors paper --duration 5 "
-                                "--out " + ds.string() + " 2>/dev/null")
+  ASSERT_EQ(std::system((bin +
+                         "/dogm_sim --scenario crossing_vehicle --sensors paper --duration 5 "
+                         "--out " +
+                         ds.string() + " 2>/dev/null")
                             .c_str()),
             0);
   const int domain = rdogm::test::testDomain();
@@ -114,14 +120,15 @@ TEST_F(DogmNode, SimulatedCrossingCarGivesOneValidGridPerScanWithTheCarDynamic) 
                                                                    topics::gridReaderAllQos());
   startNode(domain);
   ASSERT_TRUE(grids.waitForMatch(1, std::chrono::seconds(20)));
-  const pid_t bridge = rdogm::test::spawnProcess(
-      {bin + "/dogm_bridge", "--dataset", ds.string(), "--sequence", "sequence_1", "--rate", "0",
-       "--domain", std::to_string(domain)},
-      dir_ / "bridge.log");
+  const pid_t bridge =
+      rdogm::test::spawnProcess({bin + "/dogm_bridge", "--dataset", ds.string(), "--sequence",
+                                 "sequence_1", "--rate", "0", "--domain", std::to_string(domain)},
+                                dir_ / "bridge.log");
 
   // Ground truth of the car by timestamp.
   std::map<std::int64_t, rdogm::radarscenes::GtObject> car;
-  for (const auto& g : rdogm::radarscenes::readObjectsGt((ds / "sequence_1/objects_gt.csv").string()))
+  for (const auto& g :
+       rdogm::radarscenes::readObjectsGt((ds / "sequence_1/objects_gt.csv").string()))
     if (g.label_id == 0) car[g.timestamp_us] = g;
   ASSERT_FALSE(car.empty());
 
@@ -213,14 +220,16 @@ TEST_F(DogmNode, BadScansAreReportedSkippedAndTheNodeGoesOn) {
   };
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  send(1000000, [](rdogm::RadarScanData&) {});                                // good: grid 1
-  send(1050000, [&](rdogm::RadarScanData& s) { s.ego.x_m = nan; });            // refused
-  send(1100000, [&](rdogm::RadarScanData& s) { s.detections[3].rcs_dbsm = inf;  // grid 2
-                                               s.detections[4].range_rate_compensated_mps = nan; });
-  send(900000, [](rdogm::RadarScanData&) {});                                  // backwards: skipped
-  send(1150000, [&](rdogm::RadarScanData& s) { s.detections.clear(); });      // empty: grid 3
-  send(11150000, [](rdogm::RadarScanData&) {});                               // 10 s gap: reset, grid 4
-  send(11200000, [](rdogm::RadarScanData&) {});                               // grid 5
+  send(1000000, [](rdogm::RadarScanData&) {});                       // good: grid 1
+  send(1050000, [&](rdogm::RadarScanData& s) { s.ego.x_m = nan; });  // refused
+  send(1100000, [&](rdogm::RadarScanData& s) {
+    s.detections[3].rcs_dbsm = inf;  // grid 2
+    s.detections[4].range_rate_compensated_mps = nan;
+  });
+  send(900000, [](rdogm::RadarScanData&) {});                             // backwards: skipped
+  send(1150000, [&](rdogm::RadarScanData& s) { s.detections.clear(); });  // empty: grid 3
+  send(11150000, [](rdogm::RadarScanData&) {});                           // 10 s gap: reset, grid 4
+  send(11200000, [](rdogm::RadarScanData&) {});                           // grid 5
   ASSERT_TRUE(scans.waitForAcknowledgments(std::chrono::seconds(10)));
 
   std::vector<std::int64_t> stamps;
@@ -302,6 +311,78 @@ TEST_F(DogmNode, MalformedCdrSamplesAreDroppedAndTheNodeGoesOn) {
   EXPECT_EQ(stopNode(), 0);
   const std::string log = rdogm::test::readFile(dir_ / "node.log");
   EXPECT_NE(log.find("stopped: 2 scans, 2 grids"), std::string::npos) << log;
+}
+
+TEST_F(DogmNode, AReaderThatStopsAcknowledgingCannotKeepTheNodeFromStopping) {
+  const int domain = rdogm::test::testDomain() + 1;
+  rdogm::dds::ParticipantOptions o;
+  o.domain_id = domain;
+  o.name = "node_stalled_reader_test";
+  rdogm::dds::Participant participant(o);
+  // Lossless (KEEP_ALL, 4 samples) and never taken: after 4 grids it acknowledges no more, the
+  // node's writer (KEEP_ALL, 4) fills and its next write blocks.
+  rdogm::dds::Reader<rdogm_msgs::msg::DynamicGridPubSubType> stalled(participant, topics::kGrid,
+                                                                     topics::gridReaderAllQos());
+  rdogm::dds::Writer<rdogm_msgs::msg::RadarScanPubSubType> scans(participant, topics::kRadarScan,
+                                                                 topics::radarScanLosslessQos());
+  startNode(domain);
+  ASSERT_TRUE(scans.waitForMatch(1, std::chrono::seconds(20)));
+  ASSERT_TRUE(stalled.waitForMatch(1, std::chrono::seconds(20)));
+
+  rdogm::RadarScanData scan;
+  scan.sensor.id = 1;
+  scan.sensor.x_m = 3.9;
+  scan.sensor.fov_half_rad = 0.8;
+  scan.sensor.max_range_m = 80.0;
+  rdogm::Detection d;
+  d.x_m = 23.9;
+  d.range_m = 20.0;
+  d.rcs_dbsm = 10.0;
+  scan.detections.push_back(d);
+  rdogm_msgs::msg::RadarScan msg;
+  constexpr int kScans = 12;  // within the node's 10-deep scan queue once it blocks
+  for (int k = 0; k < kScans; ++k) {
+    scan.timestamp_us = 1000000 + 50000 * k;
+    rdogm::convert::toMsg(scan, msg);
+    // lossless: a full writer history waits for the node's acknowledgements
+    for (int tries = 0; !scans.write(msg); ++tries) ASSERT_LT(tries, 20) << "scan " << k;
+  }
+  ASSERT_TRUE(scans.waitForAcknowledgments(std::chrono::seconds(20)));
+  // The stall is reported after 5 s.
+  std::string log;
+  for (int i = 0; i < 200 && log.find("write on rt/dogm/grid blocked") == std::string::npos; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    log = rdogm::test::readFile(dir_ / "node.log");
+  }
+  ASSERT_NE(log.find("write on rt/dogm/grid blocked"), std::string::npos) << log;
+
+  // Stopping: 5 s of grace for the blocked grid, the queued scans, 5 s for the acknowledgements.
+  const auto t0 = std::chrono::steady_clock::now();
+  kill(node_pid_, SIGTERM);
+  const int rc = rdogm::test::waitProcess(node_pid_, std::chrono::seconds(40));
+  const double stop_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  node_pid_ = -1;
+  log = rdogm::test::readFile(dir_ / "node.log");
+  EXPECT_EQ(rc, 0) << log;
+  std::smatch m;
+  static const std::regex re(
+      "stopped: ([0-9]+) scans, ([0-9]+) grids, extraction waits [0-9]+, given up at shutdown "
+      "([0-9]+) grids, 0 objects");
+  ASSERT_TRUE(std::regex_search(log, m, re)) << log;
+  const long scans_used = std::stol(m[1]), grids = std::stol(m[2]), given_up = std::stol(m[3]);
+  std::printf("[ numbers  ] %ld scans, %ld grids delivered, %ld given up, stopped in %.1f s\n",
+              scans_used, grids, given_up, stop_s);
+  EXPECT_EQ(scans_used, kScans) << "the queued scans are still processed";
+  EXPECT_EQ(grids + given_up, scans_used) << "every grid delivered or counted as given up";
+  EXPECT_GE(given_up, 1);
+  // Delivered: the 4 the reader holds and the 4 in the writer's history, which nobody
+  // acknowledged either (counted as written: they are the middleware's now).
+  EXPECT_GE(grids, 4);
+  EXPECT_NE(log.find("given up, 1 matched readers did not acknowledge"), std::string::npos) << log;
+  for (int i = 0; i < 50 && stalled.matchedWriters() > 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_EQ(stalled.matchedWriters(), 0) << "the node left the domain";
 }
 
 }  // namespace

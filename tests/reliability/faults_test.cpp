@@ -262,7 +262,8 @@ TEST_F(Faults, NodeKilledMidSequenceAndRestartedRecoversAndTheExporterKeepsItsMa
   EXPECT_EQ(published, total) << blog;
 
   kill(node2, SIGTERM);
-  EXPECT_EQ(rdogm::test::waitProcess(node2, 20s), 0);
+  // 20 s: a grid blocked on a reader that stopped acknowledging is given up after 5 s
+  EXPECT_EQ(rdogm::test::waitProcess(node2, 20s), 0) << log("node2.log");
   const auto [scans2, grids2] = nodeTotals(log("node2.log"));
   std::printf(
       "[ numbers  ] before kill %d grids (last %lld us); restarted node: %ld scans, %ld grids, "
@@ -280,7 +281,8 @@ TEST_F(Faults, NodeKilledMidSequenceAndRestartedRecoversAndTheExporterKeepsItsMa
   EXPECT_LE(recovered_at, 40);
   EXPECT_TRUE(increasing);
   EXPECT_GT(first_after, last_before);
-  EXPECT_GE(after, 40) << "the restarted node processes the rest of the sequence";
+  EXPECT_GE(after, 40) << "the restarted node processes the rest of the sequence\n"
+                       << log("node2.log") << log("exporter.log");
   EXPECT_EQ(scans2, grids2) << "one grid per scan received";
   // Lost: only what was in flight at the kill (the bridge's 10-deep history for the dead reader
   // and the dead node's 10-deep queue); the bridge stalls on the dead reader until its lease

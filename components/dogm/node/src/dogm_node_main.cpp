@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
@@ -246,6 +247,50 @@ class ExtractionWorker {
   std::thread thread_;  // last: started once the rest is constructed
 };
 
+/// Writes one sample to a bounded KEEP_ALL writer (rt/dogm/grid, rt/dogm/objects): retried while
+/// a matched lossless reader is behind, so nothing is dropped for a slow reader. A write blocked
+/// for more than 5 s is reported every 5 s (the reader that does not acknowledge is named by the
+/// topic and the number of matched readers). After a shutdown request a blocked sample is retried
+/// for at most 5 s more, then given up and counted: a reader that stopped acknowledging cannot
+/// keep the node from stopping. Returns false when the sample was given up.
+template <class W, class M>
+bool writeLossless(W& writer, const M& msg, std::atomic<std::uint64_t>& given_up) {
+  constexpr auto kReport = std::chrono::seconds(5);
+  constexpr auto kShutdownGrace = std::chrono::seconds(5);
+  static std::atomic<Clock::rep> shutdown_seen{0};  // steady time of the first request seen, +1
+  if (writer.write(msg)) return true;
+  const auto start = Clock::now();
+  auto next_report = start + kReport;
+  for (;;) {
+    const int readers = writer.matchedReaders();
+    if (readers == 0) return true;  // nobody left to deliver to (as a write without readers)
+    const auto now = Clock::now();
+    if (rdogm::dds::shutdownRequested()) {
+      Clock::rep seen = shutdown_seen.load();
+      if (seen == 0) {
+        const Clock::rep mine = now.time_since_epoch().count() + 1;
+        seen = shutdown_seen.compare_exchange_strong(seen, mine) ? mine : seen;
+      }
+      if (now - Clock::time_point(Clock::duration(seen - 1)) > kShutdownGrace) {
+        given_up.fetch_add(1);
+        std::fprintf(stderr,
+                     "dogm_node: stopping: a sample on %s given up, %d matched readers did not "
+                     "acknowledge for %.1f s\n",
+                     writer.topicName().c_str(), readers,
+                     std::chrono::duration<double>(now - start).count());
+        return false;
+      }
+    }
+    if (now >= next_report) {
+      std::fprintf(stderr, "dogm_node: write on %s blocked for %.0f s (%d matched readers)\n",
+                   writer.topicName().c_str(), std::chrono::duration<double>(now - start).count(),
+                   readers);
+      next_report = now + kReport;
+    }
+    if (writer.write(msg)) return true;
+  }
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
@@ -358,6 +403,8 @@ int main(int argc, char** argv) {
     // the timing row. Only it touches the extractor's tracks and the two writers.
     std::mutex worker_stats_mutex;
     WorkerStats worker_period;
+    // Samples given up at shutdown because a matched reader stopped acknowledging (writeLossless).
+    std::atomic<std::uint64_t> grids_given_up{0}, objects_given_up{0};
     rdogm_msgs::msg::DynamicObjectArray objects_msg;
     visualization_msgs::msg::MarkerArray markers_msg;
     auto extractAndPublish = [&](ExtractionJob& job) {
@@ -369,8 +416,7 @@ int main(int argc, char** argv) {
         const auto& objects = extractor.finish(job.input);
         const auto t_extracted = Clock::now();
         rdogm::convert::toMsg(objects, stamp_us, objects_msg);
-        while (!objects_writer.write(objects_msg) && objects_writer.matchedReaders() > 0) {
-        }
+        writeLossless(objects_writer, objects_msg, objects_given_up);
         rdogm::convert::toMarkers(objects, stamp_us, markers_msg);
         markers_writer.write(markers_msg);
         const auto t_published = Clock::now();
@@ -459,8 +505,7 @@ int main(int argc, char** argv) {
       rdogm::convert::toMsg(snapshot, grid_msg);
       if (timing.enabled()) tm.grid_msg = steadyNs(Clock::now());
       // A bounded KEEP_ALL writer blocks while a lossless reader is behind: wait for it.
-      while (!grid_writer.write(grid_msg) && grid_writer.matchedReaders() > 0) {
-      }
+      const bool grid_delivered = writeLossless(grid_writer, grid_msg, grids_given_up);
       const auto t_grid_written = Clock::now();
       if (timing.enabled()) tm.grid_written = steadyNs(t_grid_written);
       // The occupancy view is a view of the same grid: out before the objects as well.
@@ -482,7 +527,7 @@ int main(int argc, char** argv) {
       period.cycle_ms.push_back(std::chrono::duration<double, std::milli>(t_updated - t0).count());
       period.publish_ms.push_back(
           std::chrono::duration<double, std::milli>(t_handed - t_updated).count());
-      ++period.grids;
+      if (grid_delivered) ++period.grids;
     };
 
     while (!rdogm::dds::shutdownRequested()) {
@@ -541,10 +586,14 @@ int main(int argc, char** argv) {
     total.scans += period.scans;
     total.grids += period.grids;
     total.extraction_waits += period.extraction_waits;
-    std::fprintf(stderr, "dogm_node: stopped: %llu scans, %llu grids, extraction waits %llu\n",
+    std::fprintf(stderr,
+                 "dogm_node: stopped: %llu scans, %llu grids, extraction waits %llu, given up at "
+                 "shutdown %llu grids, %llu objects\n",
                  static_cast<unsigned long long>(total.scans),
                  static_cast<unsigned long long>(total.grids),
-                 static_cast<unsigned long long>(total.extraction_waits));
+                 static_cast<unsigned long long>(total.extraction_waits),
+                 static_cast<unsigned long long>(grids_given_up.load()),
+                 static_cast<unsigned long long>(objects_given_up.load()));
     return 0;
   } catch (const std::exception& e) {
     return fail(e.what());
