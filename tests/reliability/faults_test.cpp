@@ -1,8 +1,9 @@
 // Faults over loopback DDS (issue 10), the components as separate processes:
-// 1. dogm_node killed with SIGKILL mid-sequence and restarted while dogm_bridge keeps publishing:
-//    the exporter keeps running and keeps its map file, the bridge finishes the sequence (its
-//    lossless writer stalls on the dead reader until the participant lease runs out, then goes on
-//    with the new node), and the restarted node publishes valid grids, one per scan it received.
+// 1. dogm_node killed with SIGKILL mid-sequence and restarted (under another participant id)
+//    while dogm_bridge keeps publishing: the exporter keeps running and keeps its map file, the
+//    bridge finishes the sequence (its lossless writer stalls on the dead reader until the
+//    participant lease runs out, then goes on with the new node), and the restarted node
+//    publishes valid grids, one per scan it received.
 // 2. Bridge faster than the node (--rate 0 against a 200 m grid): every scan is processed (bridge
 //    published == node scans == node grids == scans of the sequence), resident memory bounded.
 // 3. A malformed PointCloud2 sample into dogm_bridge --ros2-input (found by tests/fuzz): refused
@@ -238,7 +239,22 @@ TEST_F(Faults, NodeKilledMidSequenceAndRestartedRecoversAndTheExporterKeepsItsMa
     EXPECT_TRUE(t.readBinary(bt.string()));
   }
 
-  const pid_t node2 = start(node(), "node2.log");
+  // The restarted node takes another participant id than the killed one (the shipped profile
+  // plus <participantID>): with the same id it would listen on the same shared-memory ports, and
+  // a Fast DDS 2.9 peer that had those ports open keeps writing into the killed node's segment
+  // after the new node re-created it (seen as "fastrtps_port... (deleted)" in the peers' maps):
+  // its scans or acknowledgements never reach the new node (docs/reliability.md). A supervisor
+  // restarting a killed component does the same (docs/dds.md).
+  const fs::path node2_profile = dir_ / "node2_profile.xml";
+  {
+    std::string xml = rdogm::test::readFile(rdogm::test::profile("shm_large.xml"));
+    const std::string rtps = "<rtps>";
+    const auto at = xml.find(rtps);
+    ASSERT_NE(at, std::string::npos);
+    xml.insert(at + rtps.size(), "<participantID>9</participantID>");
+    std::ofstream(node2_profile) << xml;
+  }
+  const pid_t node2 = start(node({"--profiles", node2_profile.string()}), "node2.log");
   int after = 0, first_valid_after = -1, recovered_at = -1;
   std::int64_t prev = 0, first_after = 0;
   bool increasing = true;

@@ -156,10 +156,21 @@ int main(int argc, char** argv) {
       rdogm::convert::toMsg(record.scan, msg);
       // A bounded KEEP_ALL writer blocks while the subscribers are behind; retry until they catch
       // up (or we are asked to stop), so no scan is ever dropped.
+      // A write blocked for more than 5 s is reported every 5 s with the number of matched
+      // readers (a reader that stopped acknowledging, or a dead one until its lease runs out).
+      const auto blocked_since = std::chrono::steady_clock::now();
+      auto next_report = blocked_since + std::chrono::seconds(5);
       while (!writer.write(msg)) {
         if (rdogm::dds::shutdownRequested()) break;
-        if (writer.matchedReaders() == 0) {
+        const int readers = writer.matchedReaders();
+        if (readers == 0) {
           return fail("subscriber lost while publishing scan " + std::to_string(sent));
+        }
+        const auto now = std::chrono::steady_clock::now();
+        if (now >= next_report) {
+          std::fprintf(stderr, "dogm_bridge: scan %zu blocked for %.0f s (%d matched readers)\n",
+                       sent, std::chrono::duration<double>(now - blocked_since).count(), readers);
+          next_report = now + std::chrono::seconds(5);
         }
       }
       ++sent;

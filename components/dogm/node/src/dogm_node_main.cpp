@@ -252,12 +252,22 @@ class ExtractionWorker {
 /// for more than 5 s is reported every 5 s (the reader that does not acknowledge is named by the
 /// topic and the number of matched readers). After a shutdown request a blocked sample is retried
 /// for at most 5 s more, then given up and counted: a reader that stopped acknowledging cannot
-/// keep the node from stopping. Returns false when the sample was given up.
+/// keep the node from stopping. Once a writer gave a sample up, its later samples are given up
+/// at once (each attempt would block for max_blocking_time). Returns false when given up.
+struct LosslessWrites {
+  std::atomic<std::uint64_t> given_up{0};
+  std::atomic<bool> wedged{false};           // a sample was given up at shutdown
+  std::atomic<Clock::rep> shutdown_seen{0};  // steady time this writer first saw the request, +1
+};
+
 template <class W, class M>
-bool writeLossless(W& writer, const M& msg, std::atomic<std::uint64_t>& given_up) {
+bool writeLossless(W& writer, const M& msg, LosslessWrites& state) {
   constexpr auto kReport = std::chrono::seconds(5);
   constexpr auto kShutdownGrace = std::chrono::seconds(5);
-  static std::atomic<Clock::rep> shutdown_seen{0};  // steady time of the first request seen, +1
+  if (state.wedged.load() && writer.matchedReaders() > 0) {
+    state.given_up.fetch_add(1);
+    return false;
+  }
   if (writer.write(msg)) return true;
   const auto start = Clock::now();
   auto next_report = start + kReport;
@@ -266,13 +276,14 @@ bool writeLossless(W& writer, const M& msg, std::atomic<std::uint64_t>& given_up
     if (readers == 0) return true;  // nobody left to deliver to (as a write without readers)
     const auto now = Clock::now();
     if (rdogm::dds::shutdownRequested()) {
-      Clock::rep seen = shutdown_seen.load();
+      Clock::rep seen = state.shutdown_seen.load();
       if (seen == 0) {
         const Clock::rep mine = now.time_since_epoch().count() + 1;
-        seen = shutdown_seen.compare_exchange_strong(seen, mine) ? mine : seen;
+        seen = state.shutdown_seen.compare_exchange_strong(seen, mine) ? mine : seen;
       }
       if (now - Clock::time_point(Clock::duration(seen - 1)) > kShutdownGrace) {
-        given_up.fetch_add(1);
+        state.given_up.fetch_add(1);
+        state.wedged.store(true);
         std::fprintf(stderr,
                      "dogm_node: stopping: a sample on %s given up, %d matched readers did not "
                      "acknowledge for %.1f s\n",
@@ -404,7 +415,7 @@ int main(int argc, char** argv) {
     std::mutex worker_stats_mutex;
     WorkerStats worker_period;
     // Samples given up at shutdown because a matched reader stopped acknowledging (writeLossless).
-    std::atomic<std::uint64_t> grids_given_up{0}, objects_given_up{0};
+    LosslessWrites grid_writes, objects_writes;
     rdogm_msgs::msg::DynamicObjectArray objects_msg;
     visualization_msgs::msg::MarkerArray markers_msg;
     auto extractAndPublish = [&](ExtractionJob& job) {
@@ -416,7 +427,7 @@ int main(int argc, char** argv) {
         const auto& objects = extractor.finish(job.input);
         const auto t_extracted = Clock::now();
         rdogm::convert::toMsg(objects, stamp_us, objects_msg);
-        writeLossless(objects_writer, objects_msg, objects_given_up);
+        writeLossless(objects_writer, objects_msg, objects_writes);
         rdogm::convert::toMarkers(objects, stamp_us, markers_msg);
         markers_writer.write(markers_msg);
         const auto t_published = Clock::now();
@@ -505,7 +516,7 @@ int main(int argc, char** argv) {
       rdogm::convert::toMsg(snapshot, grid_msg);
       if (timing.enabled()) tm.grid_msg = steadyNs(Clock::now());
       // A bounded KEEP_ALL writer blocks while a lossless reader is behind: wait for it.
-      const bool grid_delivered = writeLossless(grid_writer, grid_msg, grids_given_up);
+      const bool grid_delivered = writeLossless(grid_writer, grid_msg, grid_writes);
       const auto t_grid_written = Clock::now();
       if (timing.enabled()) tm.grid_written = steadyNs(t_grid_written);
       // The occupancy view is a view of the same grid: out before the objects as well.
@@ -581,8 +592,11 @@ int main(int argc, char** argv) {
     }
     timing.flush();
     worker.stop();  // the queued scans' objects go out, in order
-    grid_writer.waitForAcknowledgments(std::chrono::seconds(5));
-    objects_writer.waitForAcknowledgments(std::chrono::seconds(5));
+    // (a writer that gave a sample up will not get its acknowledgements either)
+    if (!grid_writes.wedged.load()) grid_writer.waitForAcknowledgments(std::chrono::seconds(5));
+    if (!objects_writes.wedged.load()) {
+      objects_writer.waitForAcknowledgments(std::chrono::seconds(5));
+    }
     total.scans += period.scans;
     total.grids += period.grids;
     total.extraction_waits += period.extraction_waits;
@@ -592,8 +606,8 @@ int main(int argc, char** argv) {
                  static_cast<unsigned long long>(total.scans),
                  static_cast<unsigned long long>(total.grids),
                  static_cast<unsigned long long>(total.extraction_waits),
-                 static_cast<unsigned long long>(grids_given_up.load()),
-                 static_cast<unsigned long long>(objects_given_up.load()));
+                 static_cast<unsigned long long>(grid_writes.given_up.load()),
+                 static_cast<unsigned long long>(objects_writes.given_up.load()));
     return 0;
   } catch (const std::exception& e) {
     return fail(e.what());
