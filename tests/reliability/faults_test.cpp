@@ -243,8 +243,8 @@ TEST_F(Faults, NodeKilledMidSequenceAndRestartedRecoversAndTheExporterKeepsItsMa
   // plus <participantID>): with the same id it would listen on the same shared-memory ports, and
   // a Fast DDS 2.9 peer that had those ports open keeps writing into the killed node's segment
   // after the new node re-created it (seen as "fastrtps_port... (deleted)" in the peers' maps):
-  // its scans or acknowledgements never reach the new node (docs/reliability.md). A supervisor
-  // restarting a killed component does the same (docs/dds.md).
+  // its scans or acknowledgements never reach the new node (docs/reliability.md). docs/dds.md
+  // tells a supervisor that restarts a killed component to do the same.
   const fs::path node2_profile = dir_ / "node2_profile.xml";
   {
     std::string xml = rdogm::test::readFile(rdogm::test::profile("shm_large.xml"));
