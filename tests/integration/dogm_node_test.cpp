@@ -75,6 +75,21 @@ class CorruptRadarScanPubSubType : public rdogm_msgs::msg::RadarScanPubSubType {
   }
 };
 
+/// A front radar at x = 3.9 m with one static target 20 m ahead.
+rdogm::RadarScanData oneTargetScan() {
+  rdogm::RadarScanData scan;
+  scan.sensor.id = 1;
+  scan.sensor.x_m = 3.9;
+  scan.sensor.fov_half_rad = 0.8;
+  scan.sensor.max_range_m = 80.0;
+  rdogm::Detection d;
+  d.x_m = 23.9;
+  d.range_m = 20.0;
+  d.rcs_dbsm = 10.0;
+  scan.detections.push_back(d);
+  return scan;
+}
+
 class DogmNode : public ::testing::Test {
  protected:
   void SetUp() override { dir_ = rdogm::test::makeTempDir("rdogm_node"); }
@@ -274,16 +289,7 @@ TEST_F(DogmNode, MalformedCdrSamplesAreDroppedAndTheNodeGoesOn) {
   ASSERT_TRUE(corrupt.waitForMatch(1, std::chrono::seconds(20)));
   ASSERT_TRUE(grids.waitForMatch(1, std::chrono::seconds(20)));
 
-  rdogm::RadarScanData scan;
-  scan.sensor.id = 1;
-  scan.sensor.x_m = 3.9;
-  scan.sensor.fov_half_rad = 0.8;
-  scan.sensor.max_range_m = 80.0;
-  rdogm::Detection d;
-  d.x_m = 23.9;
-  d.range_m = 20.0;
-  d.rcs_dbsm = 10.0;
-  scan.detections.push_back(d);
+  rdogm::RadarScanData scan = oneTargetScan();
   rdogm_msgs::msg::RadarScan msg;
   scan.timestamp_us = 1000000;
   rdogm::convert::toMsg(scan, msg);
@@ -329,16 +335,7 @@ TEST_F(DogmNode, AReaderThatStopsAcknowledgingCannotKeepTheNodeFromStopping) {
   ASSERT_TRUE(scans.waitForMatch(1, std::chrono::seconds(20)));
   ASSERT_TRUE(stalled.waitForMatch(1, std::chrono::seconds(20)));
 
-  rdogm::RadarScanData scan;
-  scan.sensor.id = 1;
-  scan.sensor.x_m = 3.9;
-  scan.sensor.fov_half_rad = 0.8;
-  scan.sensor.max_range_m = 80.0;
-  rdogm::Detection d;
-  d.x_m = 23.9;
-  d.range_m = 20.0;
-  d.rcs_dbsm = 10.0;
-  scan.detections.push_back(d);
+  rdogm::RadarScanData scan = oneTargetScan();
   rdogm_msgs::msg::RadarScan msg;
   constexpr int kScans = 12;  // within the node's 10-deep scan queue once it blocks
   for (int k = 0; k < kScans; ++k) {
