@@ -247,6 +247,13 @@ class ExtractionWorker {
   std::thread thread_;  // last: started once the rest is constructed
 };
 
+/// What writeLossless() keeps per writer.
+struct LosslessWrites {
+  std::atomic<std::uint64_t> given_up{0};
+  std::atomic<bool> wedged{false};           // a sample was given up at shutdown
+  std::atomic<Clock::rep> shutdown_seen{0};  // steady time this writer first saw the request, +1
+};
+
 /// Writes one sample to a bounded KEEP_ALL writer (rt/dogm/grid, rt/dogm/objects): retried while
 /// a matched lossless reader is behind, so nothing is dropped for a slow reader. A write blocked
 /// for more than 5 s is reported every 5 s (the reader that does not acknowledge is named by the
@@ -254,12 +261,6 @@ class ExtractionWorker {
 /// for at most 5 s more, then given up and counted: a reader that stopped acknowledging cannot
 /// keep the node from stopping. Once a writer gave a sample up, its later samples are given up
 /// at once (each attempt would block for max_blocking_time). Returns false when given up.
-struct LosslessWrites {
-  std::atomic<std::uint64_t> given_up{0};
-  std::atomic<bool> wedged{false};           // a sample was given up at shutdown
-  std::atomic<Clock::rep> shutdown_seen{0};  // steady time this writer first saw the request, +1
-};
-
 template <class W, class M>
 bool writeLossless(W& writer, const M& msg, LosslessWrites& state) {
   constexpr auto kReport = std::chrono::seconds(5);
