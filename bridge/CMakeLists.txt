@@ -1,5 +1,5 @@
-# Sensor bridge side: RadarScenes-layout I/O (pure), the simulator, and the DDS bridge node.
-foreach(dir radarscenes sim node)
+# Sensor bridge side: the simulator (dogm_sim) and the DDS bridge node (dogm_bridge).
+foreach(dir sim node)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt AND NOT dir IN_LIST RDOGM_SKIP_DIRS)
     add_subdirectory(${dir})
   endif()

@@ -2,7 +2,8 @@
 add_subdirectory(common)
 add_subdirectory(dds)
 add_subdirectory(convert)
-foreach(dir render dogm dogm/objects dogm/node eval static_map_exporter recorder dogm/wire_bench)
+foreach(dir cluster dataset render dogm dogm/objects dogm/pipeline dogm/node eval static_map_exporter
+    recorder)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt AND NOT dir IN_LIST RDOGM_SKIP_DIRS)
     add_subdirectory(${dir})
   endif()

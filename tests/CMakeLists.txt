@@ -31,7 +31,7 @@ function(rdogm_add_gtest name)
   endif()
 endfunction()
 
-foreach(dir dds convert dogm objects render bridge eval static_map_exporter recorder integration ros2 reliability
+foreach(dir common dds convert cluster dataset dogm objects render bridge eval static_map_exporter recorder integration ros2 reliability
     security)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt AND NOT dir IN_LIST RDOGM_SKIP_DIRS)
     add_subdirectory(${dir})

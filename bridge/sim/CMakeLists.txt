@@ -5,7 +5,7 @@ add_library(rdogm_sim
   src/radar_model.cpp
   src/simulator.cpp)
 target_include_directories(rdogm_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(rdogm_sim PUBLIC rdogm_radarscenes rdogm_common PRIVATE yaml-cpp)
+target_link_libraries(rdogm_sim PUBLIC rdogm_dataset rdogm_common PRIVATE rdogm_config yaml-cpp)
 target_compile_options(rdogm_sim PRIVATE ${RDOGM_WARNINGS})
 target_compile_definitions(rdogm_sim PRIVATE RDOGM_CONFIG_DIR="${RDOGM_CONFIG_DIR}")
 

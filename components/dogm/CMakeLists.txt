@@ -11,18 +11,8 @@ add_library(rdogm_dogm_core
   src/prediction.cpp
   src/dogm_filter.cpp)
 target_include_directories(rdogm_dogm_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(rdogm_dogm_core PUBLIC rdogm_common Eigen3::Eigen PRIVATE yaml-cpp)
+target_link_libraries(rdogm_dogm_core PUBLIC rdogm_common rdogm_config Eigen3::Eigen PRIVATE yaml-cpp)
 # -ffp-contract=off: no fused multiply-add, so every build and CPU (src/clones.hpp) computes the
 # same values.
 target_compile_options(rdogm_dogm_core PRIVATE ${RDOGM_WARNINGS} -fno-math-errno -ffp-contract=off)
 target_compile_features(rdogm_dogm_core PUBLIC cxx_std_17)
-
-# dogm_bench (issue 9): Google Benchmark, never run by ctest.
-if(RDOGM_BUILD_BENCH)
-  find_package(benchmark REQUIRED)
-  add_executable(dogm_bench bench/dogm_bench.cpp)
-  target_link_libraries(dogm_bench PRIVATE rdogm_dogm_core benchmark::benchmark)
-  target_compile_options(dogm_bench PRIVATE ${RDOGM_WARNINGS})
-  target_compile_definitions(dogm_bench PRIVATE
-    RDOGM_BENCH_CONFIG="${PROJECT_SOURCE_DIR}/config/dogm.yaml")
-endif()

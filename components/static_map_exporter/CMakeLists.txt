@@ -6,7 +6,7 @@ add_library(rdogm_static_map_core
   src/static_map_builder.cpp)
 target_include_directories(rdogm_static_map_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(rdogm_static_map_core SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
-target_link_libraries(rdogm_static_map_core PUBLIC rdogm_common ${OCTOMAP_LIBRARIES}
+target_link_libraries(rdogm_static_map_core PUBLIC rdogm_common rdogm_config ${OCTOMAP_LIBRARIES}
                       PRIVATE yaml-cpp)
 target_compile_options(rdogm_static_map_core PRIVATE ${RDOGM_WARNINGS})
 target_compile_features(rdogm_static_map_core PUBLIC cxx_std_17)

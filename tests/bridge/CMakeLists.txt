@@ -1,4 +1,4 @@
-# Bridge side: RadarScenes-layout I/O and the dogm_sim simulator.
+# Bridge side: the dogm_sim simulator and dogm_bridge over loopback DDS.
 if(TARGET hdf5::hdf5)
   set(_rdogm_test_hdf5 hdf5::hdf5)
 else()
@@ -6,19 +6,10 @@ else()
   include_directories(${HDF5_C_INCLUDE_DIRS})
 endif()
 
-if(TARGET rdogm_radarscenes)
-  rdogm_add_gtest(test_bridge_radarscenes_golden
-    SOURCES radarscenes_golden_test.cpp
-    LIBS rdogm_radarscenes)
-  rdogm_add_gtest(test_bridge_radarscenes_io
-    SOURCES radarscenes_io_test.cpp
-    LIBS rdogm_radarscenes ${_rdogm_test_hdf5} nlohmann_json::nlohmann_json)
-endif()
-
 if(TARGET rdogm_sim AND TARGET dogm_sim)
   rdogm_add_gtest(test_bridge_sim
     SOURCES sim_test.cpp
-    LIBS rdogm_sim rdogm_radarscenes nlohmann_json::nlohmann_json
+    LIBS rdogm_sim rdogm_dataset nlohmann_json::nlohmann_json
     TIMEOUT 600)
   add_dependencies(test_bridge_sim dogm_sim)
 endif()
@@ -26,7 +17,7 @@ endif()
 if(TARGET dogm_bridge AND TARGET dogm_sim)
   rdogm_add_gtest(test_bridge_loopback
     SOURCES bridge_loopback_test.cpp
-    LIBS rdogm_radarscenes rdogm_convert rdogm_dds rdogm_msgs
+    LIBS rdogm_dataset rdogm_convert rdogm_dds rdogm_msgs
     ENV RDOGM_TEST_DOMAIN=20 TIMEOUT 180 LABELS dds)
   add_dependencies(test_bridge_loopback dogm_bridge dogm_sim)
 endif()

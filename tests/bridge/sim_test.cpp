@@ -123,7 +123,7 @@ void checkConsistency(const std::string& scenario) {
       EXPECT_NEAR(rs::compensateRangeRate(scan.sensor, scan.ego, d.range_rate_mps, d.azimuth_rad),
                   d.range_rate_compensated_mps, 1e-4);
       double xs = 0, ys = 0;
-      rs::carToSequence(scan.ego, d.x_m, d.y_m, xs, ys);
+      rdogm::vehicleToWorld(scan.ego, d.x_m, d.y_m, xs, ys);
       EXPECT_NEAR(xs, lab.x_seq_m, 1e-3);
       EXPECT_NEAR(ys, lab.y_seq_m, 1e-3);
       EXPECT_LE(std::fabs(d.azimuth_rad), scan.sensor.fov_half_rad + 0.2);

@@ -1,6 +1,6 @@
 // dogm_state_hash: runs the DOGM over a deterministic input and prints a hash of the filter state
 // (cells, Dynablox history, particles, snapshot) at checkpoints. A change of *how* the filter
-// computes (speed work, issue 9) must leave every line of the output unchanged for a fixed seed.
+// computes (speed work) must leave every line of the output unchanged for a fixed seed.
 //
 //   dogm_state_hash                      the dogm_bench scene: paper and large scale, both modes
 //   dogm_state_hash --dataset DIR [--mode radar_centric|hsbof_rs] [--every N]

@@ -1,4 +1,4 @@
-// A steady-state DOGM cycle does not touch the heap (issue 9): global operator new is replaced by a
+// A steady-state DOGM cycle does not touch the heap: global operator new is replaced by a
 // counting one, the filter is warmed up on a multi-radar sequence, reset, and the same sequence
 // replayed - in both modes (radar-centric with the Radar-FOV ISM, HSBOF-RS with ray casting), on
 // a three-radar sequence and on the dogm_bench scene.

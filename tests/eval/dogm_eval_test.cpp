@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 
+#include "../common/process.hpp"
 #include "rdogm/eval/objects_csv.hpp"
 #include "rdogm/radarscenes/dataset.hpp"
 #include "rdogm/radarscenes/objects_gt.hpp"
@@ -130,6 +131,9 @@ TEST_F(DogmEvalTool, MetricsJsonHasExactlyTheSchemaKeysAndFractionsInUnitRange) 
   EXPECT_GT(j["input"]["detections"].get<long>(), 10000);
   // The other outputs, and no staging leftovers.
   EXPECT_TRUE(fs::is_regular_file(root_ / "rc" / "report.md"));
+  // In process the cycle is measured: the runs table shows it.
+  EXPECT_NE(rdogm::test::readFile(root_ / "rc" / "report.md").find("cycle median (ms)"),
+            std::string::npos);
   EXPECT_TRUE(fs::is_regular_file(root_ / "rc" / "objects.csv"));
   EXPECT_NO_THROW(rdogm::eval::readObjectsCsv((root_ / "rc" / "objects.csv").string()));
   for (const auto& e : fs::directory_iterator(root_ / "rc")) {
@@ -137,11 +141,10 @@ TEST_F(DogmEvalTool, MetricsJsonHasExactlyTheSchemaKeysAndFractionsInUnitRange) 
   }
 }
 
-// Measured on this seed (docs/evaluation.md): recall 0.967, precision 0.934, Δx 0.79 m,
-// Δv 0.485 m/s, 3 760 particles (session 6: range-rate fit births, backed cells, 0.3 s motion
-// proof, Doppler proof; before: 0.884 / 0.853 / 0.68 / 0.42, 4 600). Recall and precision are
-// asserted with margin below what it does; Δx and Δv at issue 5's targets (the Doppler proof's
-// young tracks raise Δv: 0.45 without it, 0.52 with 8 frames instead of 12).
+// Measured on this seed with the shipped configs (docs/evaluation.md): recall 0.967, precision
+// 0.934, Δx 0.79 m, Δv 0.485 m/s, 3 760 particles. Recall and precision are asserted with margin
+// below that; Δx and Δv at the targets of docs/evaluation.md (the Doppler proof's young tracks
+// raise Δv: 0.45 with tracking.doppler_proof_frames 0, 0.52 with 8).
 TEST_F(DogmEvalTool, CrossingVehicleRadarCentricTableOne) {
   const nlohmann::json t1 = readJson(root_ / "rc" / "metrics.json")["table1"];
   EXPECT_GE(t1["recall"].get<double>(), 0.90);

@@ -15,9 +15,9 @@ function(rdogm_add_fuzzer name)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
 endfunction()
 
-rdogm_add_fuzzer(fuzz_radarscenes_json rdogm_radarscenes rdogm_convert rdogm_objects
+rdogm_add_fuzzer(fuzz_radarscenes_json rdogm_dataset rdogm_convert rdogm_objects
                  rdogm_dogm_core nlohmann_json::nlohmann_json)
-rdogm_add_fuzzer(fuzz_radarscenes_hdf5 rdogm_radarscenes rdogm_convert rdogm_objects
+rdogm_add_fuzzer(fuzz_radarscenes_hdf5 rdogm_dataset rdogm_convert rdogm_objects
                  rdogm_dogm_core)
 rdogm_add_fuzzer(fuzz_ros2_input rdogm_ros2_input rdogm_convert rdogm_objects rdogm_dogm_core
                  rdogm_msgs)
@@ -26,7 +26,7 @@ set(RDOGM_FUZZ_TARGETS fuzz_radarscenes_json fuzz_radarscenes_hdf5 fuzz_ros2_inp
 
 # Seed writer for make_corpus.sh (a plain program, no libFuzzer main).
 add_executable(fuzz_make_seeds make_seeds.cpp)
-target_link_libraries(fuzz_make_seeds PRIVATE rdogm_radarscenes rdogm_convert rdogm_msgs)
+target_link_libraries(fuzz_make_seeds PRIVATE rdogm_dataset rdogm_convert rdogm_msgs)
 target_compile_options(fuzz_make_seeds PRIVATE ${RDOGM_WARNINGS})
 set_target_properties(fuzz_make_seeds PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
 

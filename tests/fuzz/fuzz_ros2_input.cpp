@@ -27,8 +27,8 @@ namespace convert = rdogm::convert;
 namespace fuzz = rdogm::fuzz;
 
 /// A straight drive at 8 m/s through the world origin, sampled at t.
-convert::OdometrySample odometryAt(std::int64_t t_us) {
-  convert::OdometrySample s;
+OdometrySample odometryAt(std::int64_t t_us) {
+  OdometrySample s;
   s.timestamp_us = t_us;
   s.x_m = 8.0 * static_cast<double>(t_us) * 1e-6;
   s.vx_mps = 8.0;
@@ -36,7 +36,7 @@ convert::OdometrySample odometryAt(std::int64_t t_us) {
   return s;
 }
 
-void checkParsed(const std::string& problem, const std::vector<convert::RadarPoint>& points,
+void checkParsed(const std::string& problem, const std::vector<RadarPoint>& points,
                  const char* type) {
   if (!problem.empty() && !points.empty()) {
     fuzz::finding(std::string(type) + " refused (" + problem + ") but points returned");
@@ -56,7 +56,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   sensor_msgs::msg::PointCloud2 cloud;
   if (fuzz::deserializeCdr<sensor_msgs::msg::PointCloud2PubSubType>(data, size, cloud)) {
     PendingScan p;
-    convert::RadarPointsInfo info;
+    RadarPointsInfo info;
     problems.push_back(convert::fromPointCloud2(cloud, p.points, info));
     checkParsed(problems.back(), p.points, "PointCloud2");
     p.timestamp_us = convert::fromRosTime(cloud.header().stamp());
@@ -68,7 +68,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   radar_msgs::msg::RadarScan returns;
   if (fuzz::deserializeCdr<radar_msgs::msg::RadarScanPubSubType>(data, size, returns)) {
     PendingScan p;
-    convert::RadarPointsInfo info;
+    RadarPointsInfo info;
     problems.push_back(convert::fromRadarReturns(returns, p.points, info));
     checkParsed(problems.back(), p.points, "radar_msgs/RadarScan");
     p.timestamp_us = convert::fromRosTime(returns.header().stamp());
@@ -77,10 +77,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     is_cloud.push_back(false);
     nonfinite.push_back(info.nonfinite);
   }
-  std::vector<convert::OdometrySample> odometry;
+  std::vector<OdometrySample> odometry;
   nav_msgs::msg::Odometry odo_msg;
   if (fuzz::deserializeCdr<nav_msgs::msg::OdometryPubSubType>(data, size, odo_msg)) {
-    convert::OdometrySample s;
+    OdometrySample s;
     if (convert::fromOdometry(odo_msg, s).empty()) odometry.push_back(s);
   }
 

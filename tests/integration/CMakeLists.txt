@@ -1,7 +1,7 @@
 # Components as processes over loopback DDS.
 if(TARGET dogm_node AND TARGET dogm_bridge AND TARGET dogm_sim)
   rdogm_add_gtest(test_integration_dogm_node SOURCES dogm_node_test.cpp
-    LIBS rdogm_radarscenes rdogm_convert rdogm_dds rdogm_msgs
+    LIBS rdogm_pipeline rdogm_dataset rdogm_convert rdogm_dds rdogm_msgs
     ENV RDOGM_TEST_DOMAIN=40 TIMEOUT 300 LABELS integration)  # domains 40 and 41
   add_dependencies(test_integration_dogm_node dogm_node dogm_bridge dogm_sim)
 endif()

@@ -3,6 +3,8 @@
 //    car's cells dynamic near its true position, the occupancy view given to a late joiner.
 // 2. Bad input (non-finite ego state, NaN detections, a timestamp going back, a 10 s gap): the
 //    node reports, skips, and goes on; every grid it publishes stays valid.
+// 2b. The node's objects equal those of the in-process pipeline (dogm_eval's) for the same
+//    scans, across a filter reset.
 // 3. Malformed CDR samples on rt/radar/scan (found by tests/fuzz): dropped, the node goes on.
 // 4. A lossless grid reader that stops taking (so stops acknowledging): the node's grid writes
 //    block and are reported; SIGTERM still stops it, the blocked grids given up and counted.
@@ -23,8 +25,12 @@
 #include "rdogm/convert/convert.hpp"
 #include "rdogm/dds/endpoint.hpp"
 #include "rdogm/dds/topics.hpp"
+#include "rdogm/dogm/pipeline.hpp"
+#include "rdogm/radarscenes/dataset.hpp"
 #include "rdogm/radarscenes/objects_gt.hpp"
+#include "rdogm/radarscenes/sequence_reader.hpp"
 #include "rdogm_msgs/msg/DynamicGridPubSubTypes.h"
+#include "rdogm_msgs/msg/DynamicObjectArrayPubSubTypes.h"
 #include "rdogm_msgs/msg/RadarScanPubSubTypes.h"
 
 namespace fs = std::filesystem;
@@ -195,6 +201,103 @@ TEST_F(DogmNode, SimulatedCrossingCarGivesOneValidGridPerScanWithTheCarDynamic) 
   EXPECT_GE(static_cast<double>(car_dynamic) / static_cast<double>(car_frames), 0.6)
       << car_dynamic << " of " << car_frames << " frames show the car dynamic";
   EXPECT_NE(log.find("scans/s, cycle median"), std::string::npos) << log;
+}
+
+// dogm_node and dogm_eval run the same rdogm::dogm::Pipeline: the node's objects over DDS are
+// those of the in-process pipeline (what dogm_eval scores) for the same scans, also across a
+// filter reset (a 5 s time jump), where the tracks start again with the filter.
+TEST_F(DogmNode, ObjectsOverDdsAreThoseOfTheInProcessPipelineAcrossAReset) {
+  const std::string bin = RDOGM_BIN_DIR;
+  const fs::path ds = dir_ / "ds";
+  ASSERT_EQ(std::system((bin +
+                         "/dogm_sim --scenario crossing_vehicle --sensors paper --duration 10 "
+                         "--seed 3 --out " +
+                         ds.string() + " 2>/dev/null")
+                            .c_str()),
+            0);
+  // The scans as the node receives them (through the message), those from about 6 s on 5 s later.
+  std::vector<rdogm::RadarScanData> scans;
+  {
+    const auto dataset = rdogm::radarscenes::Dataset::open(ds.string());
+    auto reader = rdogm::radarscenes::SequenceReader::open(dataset, "sequence_1");
+    rdogm::radarscenes::ScanRecord rec;
+    rdogm_msgs::msg::RadarScan m;
+    while (reader.next(rec)) {
+      rdogm::convert::toMsg(rec.scan, m);
+      scans.emplace_back();
+      ASSERT_EQ(rdogm::convert::fromMsg(m, scans.back()), "");
+    }
+  }
+  const std::size_t jump = scans.size() * 6 / 10;
+  for (std::size_t k = jump; k < scans.size(); ++k) scans[k].timestamp_us += 5000000;
+
+  // dogm_eval's road, in process, shipped configs and the node's default seed (1).
+  rdogm::dogm::Pipeline pipeline(
+      rdogm::dogm::DogmParams::fromYamlFile(std::string(RDOGM_CONFIG_DIR) + "/dogm.yaml"),
+      rdogm::dogm::ObjectParams::fromYamlFile(std::string(RDOGM_CONFIG_DIR) + "/objects.yaml"), 1);
+  std::vector<std::vector<rdogm::ObjectState>> expected;
+  rdogm_msgs::msg::DynamicObjectArray omsg;
+  for (const auto& scan : scans) {
+    ASSERT_TRUE(pipeline.process(scan).extract);
+    std::vector<rdogm::ObjectState> objects;
+    std::int64_t stamp = 0;
+    rdogm::convert::toMsg(pipeline.objects(), scan.timestamp_us, omsg);  // the wire's precision
+    ASSERT_EQ(rdogm::convert::fromMsg(omsg, objects, stamp), "");
+    expected.push_back(objects);
+  }
+
+  const int domain = rdogm::test::testDomain() + 1;
+  rdogm::dds::ParticipantOptions o;
+  o.domain_id = domain;
+  o.name = "node_pipeline_test";
+  rdogm::dds::Participant participant(o);
+  rdogm::dds::Reader<rdogm_msgs::msg::DynamicObjectArrayPubSubType> objects_reader(
+      participant, topics::kObjects, topics::objectsLosslessQos());
+  rdogm::dds::Writer<rdogm_msgs::msg::RadarScanPubSubType> scan_writer(
+      participant, topics::kRadarScan, topics::radarScanLosslessQos());
+  startNode(domain);
+  ASSERT_TRUE(scan_writer.waitForMatch(1, std::chrono::seconds(20)));
+  ASSERT_TRUE(objects_reader.waitForMatch(1, std::chrono::seconds(20)));
+  std::size_t received = 0, reported = 0, reported_after_jump = 0;
+  rdogm_msgs::msg::RadarScan smsg;
+  std::vector<rdogm::ObjectState> got;
+  auto check = [&](const rdogm_msgs::msg::DynamicObjectArray& m) {
+    std::int64_t stamp = 0;
+    ASSERT_EQ(rdogm::convert::fromMsg(m, got, stamp), "");
+    ASSERT_LT(received, scans.size());
+    EXPECT_EQ(stamp, scans[received].timestamp_us) << "objects " << received;
+    const auto& want = expected[received];
+    ASSERT_EQ(got.size(), want.size()) << "scan " << received;
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      EXPECT_EQ(got[i].id, want[i].id) << "scan " << received;
+      EXPECT_EQ(got[i].cls, want[i].cls) << "scan " << received;
+      EXPECT_EQ(got[i].x_m, want[i].x_m) << "scan " << received;
+      EXPECT_EQ(got[i].y_m, want[i].y_m) << "scan " << received;
+      EXPECT_EQ(got[i].vx_mps, want[i].vx_mps) << "scan " << received;
+      EXPECT_EQ(got[i].vy_mps, want[i].vy_mps) << "scan " << received;
+      EXPECT_EQ(got[i].age_s, want[i].age_s) << "scan " << received;
+    }
+    reported += got.size();
+    if (received >= jump) reported_after_jump += got.size();
+    ++received;
+  };
+  for (const auto& scan : scans) {
+    rdogm::convert::toMsg(scan, smsg);
+    while (!scan_writer.write(smsg)) {
+      ASSERT_GT(scan_writer.matchedReaders(), 0) << rdogm::test::readFile(dir_ / "node.log");
+    }
+    while (objects_reader.take(omsg)) check(omsg);
+  }
+  while (received < scans.size() && objects_reader.takeWait(omsg, std::chrono::seconds(15))) {
+    check(omsg);
+  }
+  EXPECT_EQ(received, scans.size());
+  EXPECT_EQ(stopNode(), 0);
+  const std::string log = rdogm::test::readFile(dir_ / "node.log");
+  EXPECT_NE(log.find("filter reset"), std::string::npos) << log;
+  // The comparison means something only if the car was reported on both sides of the jump.
+  EXPECT_GT(reported, 100u);
+  EXPECT_GT(reported_after_jump, 20u);
 }
 
 TEST_F(DogmNode, BadScansAreReportedSkippedAndTheNodeGoesOn) {

@@ -51,6 +51,10 @@ TEST(Pipeline, CrossingCarOverDdsWritesEveryOutputAndMatchesInProcess) {
   for (const char* f : {"metrics.json", "report.md", "objects.csv", "static_map.bt"}) {
     EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
   }
+  // No cycle time comes over DDS: the report has no cycle column (dogm_node logs it instead).
+  const std::string report = rdogm::test::readFile(out / "report.md");
+  EXPECT_EQ(report.find("cycle median (ms)"), std::string::npos) << report;
+  EXPECT_NE(report.find("| run | mode | sequences | frames |"), std::string::npos) << report;
   const nlohmann::json m = readJson(out / "metrics.json");
   EXPECT_EQ(m["mode"], "radar_centric");
   EXPECT_EQ(m["sequences"], nlohmann::json::array({"sequence_1"}));
@@ -111,15 +115,11 @@ TEST(Pipeline, CrossingCarOverDdsWritesEveryOutputAndMatchesInProcess) {
       e["table1"]["precision"].get<double>());
   EXPECT_NEAR(recall, e["table1"]["recall"].get<double>(), 0.05);
   EXPECT_NEAR(m["table1"]["precision"].get<double>(), e["table1"]["precision"].get<double>(), 0.05);
-  // Seed 1 in-process: recall 0.97, precision 0.93 (three seeds 0.96 / 0.93, session 6: births
-  // from the range-rate fit, backed cells, 0.3 s motion and Doppler proofs; session 5 0.88 / 0.85,
-  // three seeds 0.875 / 0.839; 0.861 / 0.743 before the occupied hold and the neighbour rule of
-  // session 4 — single seeds move by a few points, docs/evaluation.md).
+  // Seed 1 in-process, shipped configs: recall 0.97, precision 0.93 (three seeds 0.96 / 0.93;
+  // single seeds move by a few points, docs/evaluation.md).
   EXPECT_GE(recall, 0.90) << "recall of the crossing car over DDS";
   EXPECT_GE(m["table1"]["precision"].get<double>(), 0.85)
-      << "precision of the crossing car over DDS (issue 5: 0.483 before the Radar-Dynablox "
-         "ever-free change, 0.750 after, 0.81 with the occupied hold and the neighbour rule, "
-         "0.85 with the velocity of tested particles, 0.93 with the session-6 changes)";
+      << "precision of the crossing car over DDS";
   fs::remove_all(dir);
 }
 

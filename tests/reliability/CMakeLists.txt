@@ -1,4 +1,4 @@
-# Reliability (issue 10, docs/reliability.md): bad input at the process level, faults over DDS,
+# Reliability (docs/reliability.md): bad input at the process level, faults over DDS,
 # soak. Domain ids 60-69.
 if(TARGET dogm_node AND TARGET static_map_exporter AND TARGET dogm_sim AND TARGET dogm_eval
    AND TARGET dogm_bridge AND TARGET dogm_recorder)
@@ -8,9 +8,9 @@ if(TARGET dogm_node AND TARGET static_map_exporter AND TARGET dogm_sim AND TARGE
                    dogm_bridge dogm_recorder)
 endif()
 
-if(TARGET rdogm_dogm_core AND TARGET rdogm_radarscenes AND TARGET dogm_sim)
+if(TARGET rdogm_dogm_core AND TARGET rdogm_dataset AND TARGET dogm_sim)
   rdogm_add_gtest(test_reliability_soak SOURCES soak_test.cpp
-    LIBS rdogm_dogm_core rdogm_radarscenes TIMEOUT 300)
+    LIBS rdogm_dogm_core rdogm_dataset TIMEOUT 300)
   add_dependencies(test_reliability_soak dogm_sim)
 endif()
 

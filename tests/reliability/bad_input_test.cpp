@@ -1,6 +1,6 @@
-// Bad input at the process level (issue 10): wrong-typed and malformed YAML for every --config,
+// Bad input at the process level: wrong-typed and malformed YAML for every --config,
 // unknown command-line options for every executable, a truncated radar_data.h5 / scenes.json for
-// dogm_eval. Contract (INTERFACES.md): exit code 2, exactly one stderr line naming the problem
+// dogm_eval. Contract (docs/interfaces.md): exit code 2, exactly one stderr line naming the problem
 // (the key or the file), nothing written.
 #include <gtest/gtest.h>
 

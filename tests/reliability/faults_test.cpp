@@ -1,4 +1,4 @@
-// Faults over loopback DDS (issue 10), the components as separate processes:
+// Faults over loopback DDS, the components as separate processes:
 // 1. dogm_node killed with SIGKILL mid-sequence and restarted (under another participant id)
 //    while dogm_bridge keeps publishing: the exporter keeps running and keeps its map file, the
 //    bridge finishes the sequence (its lossless writer stalls on the dead reader until the

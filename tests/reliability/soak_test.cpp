@@ -1,4 +1,4 @@
-// Soak (issue 10): the DOGM core over many cycles of the simulated urban scenario, replayed with
+// Soak: the DOGM core over many cycles of the simulated urban scenario, replayed with
 // timestamps shifted forward so time keeps increasing. Resident memory must be flat after warm-up
 // and the particle count bounded by its cap. One cycle = one radar scan (DogmFilter::update) plus
 // the snapshot the node publishes.

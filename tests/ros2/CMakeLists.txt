@@ -32,7 +32,7 @@ if(RDOGM_CYCLONE_TESTS AND TARGET dogm_bridge AND TARGET dogm_node AND TARGET do
 
   add_executable(cyclone_radar_publisher cyclone_radar_publisher.cpp)
   target_link_libraries(cyclone_radar_publisher PRIVATE cyclone_ros2_types CycloneDDS::ddsc
-                        rdogm_radarscenes)
+                        rdogm_dataset)
   add_executable(cyclone_ros2_subscriber cyclone_ros2_subscriber.cpp)
   target_link_libraries(cyclone_ros2_subscriber PRIVATE cyclone_ros2_types CycloneDDS::ddsc)
   foreach(t cyclone_radar_publisher cyclone_ros2_subscriber)
@@ -41,7 +41,7 @@ if(RDOGM_CYCLONE_TESTS AND TARGET dogm_bridge AND TARGET dogm_node AND TARGET do
   endforeach()
 
   rdogm_add_gtest(test_ros2_cyclone_pipeline SOURCES cyclone_pipeline_test.cpp
-                  LIBS rdogm_radarscenes rdogm_dds rdogm_convert rdogm_msgs
+                  LIBS rdogm_dataset rdogm_dds rdogm_convert rdogm_msgs
                   ENV RDOGM_TEST_DOMAIN=50 TIMEOUT 300 LABELS dds)  # uses domains 50, 51, 52
   target_compile_definitions(test_ros2_cyclone_pipeline PRIVATE
     RDOGM_TEST_BIN_DIR="${CMAKE_BINARY_DIR}/tests")

@@ -18,8 +18,8 @@
 
 namespace {
 
-using rdogm::convert::RadarPoint;
-using rdogm::convert::RadarPointsInfo;
+using rdogm::RadarPoint;
+using rdogm::RadarPointsInfo;
 
 constexpr std::uint8_t kInt8 = 1, kUint8 = 2, kInt16 = 3, kUint16 = 4, kInt32 = 5, kUint32 = 6,
                        kFloat32 = 7, kFloat64 = 8;
@@ -409,8 +409,8 @@ nav_msgs::msg::Odometry odomMsg(double t_s, double x, double yaw, double vx, dou
   return o;
 }
 
-rdogm::convert::OdometrySample sample(double t_s, double x, double yaw, double vx, double w) {
-  rdogm::convert::OdometrySample s;
+rdogm::OdometrySample sample(double t_s, double x, double yaw, double vx, double w) {
+  rdogm::OdometrySample s;
   EXPECT_EQ(rdogm::convert::fromOdometry(odomMsg(t_s, x, yaw, vx, w), s), "");
   return s;
 }
@@ -424,7 +424,7 @@ TEST(OdometryConversion, YawFromQuaternionAndTwistInBaseLink) {
   EXPECT_DOUBLE_EQ(s.yaw_rate_rps, -0.25);
   auto bad = odomMsg(1.0, 0, 0, 0, 0);
   bad.pose().pose().orientation().w(0.0);
-  rdogm::convert::OdometrySample out;
+  rdogm::OdometrySample out;
   EXPECT_EQ(rdogm::convert::fromOdometry(bad, out), "Odometry orientation is a zero quaternion");
   bad = odomMsg(1.0, std::nan(""), 0, 0, 0);
   EXPECT_EQ(rdogm::convert::fromOdometry(bad, out), "Odometry has non-finite pose or twist values");

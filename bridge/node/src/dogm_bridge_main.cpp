@@ -16,6 +16,7 @@
 #include "rdogm/bridge/ros2_input_node.hpp"
 #include "rdogm/convert/convert.hpp"
 #include "rdogm/dds/endpoint.hpp"
+#include "rdogm/dds/lossless_write.hpp"
 #include "rdogm/dds/shutdown.hpp"
 #include "rdogm/dds/topics.hpp"
 #include "rdogm/radarscenes/dataset.hpp"
@@ -139,6 +140,7 @@ int main(int argc, char** argv) {
     std::int64_t first_us = 0;
     std::size_t sent = 0;
     bool first = true;
+    rdogm::dds::LosslessWriteState scan_writes(rdogm::dds::LosslessPolicy{"dogm_bridge"});
     while (!rdogm::dds::shutdownRequested() && reader->next(record)) {
       if (first) {
         first_us = record.scan.timestamp_us;
@@ -154,25 +156,15 @@ int main(int argc, char** argv) {
         if (due > now && rdogm::dds::waitForShutdown(due - now)) break;
       }
       rdogm::convert::toMsg(record.scan, msg);
-      // A bounded KEEP_ALL writer blocks while the subscribers are behind; retry until they catch
-      // up (or we are asked to stop), so no scan is ever dropped.
-      // A write blocked for more than 5 s is reported every 5 s with the number of matched
-      // readers (a reader that stopped acknowledging, or a dead one until its lease runs out).
-      const auto blocked_since = std::chrono::steady_clock::now();
-      auto next_report = blocked_since + std::chrono::seconds(5);
-      while (!writer.write(msg)) {
-        if (rdogm::dds::shutdownRequested()) break;
-        const int readers = writer.matchedReaders();
-        if (readers == 0) {
-          return fail("subscriber lost while publishing scan " + std::to_string(sent));
-        }
-        const auto now = std::chrono::steady_clock::now();
-        if (now >= next_report) {
-          std::fprintf(stderr, "dogm_bridge: scan %zu blocked for %.0f s (%d matched readers)\n",
-                       sent, std::chrono::duration<double>(now - blocked_since).count(), readers);
-          next_report = now + std::chrono::seconds(5);
-        }
+      // A bounded KEEP_ALL writer blocks while the subscribers are behind: retried until they
+      // catch up (or we are asked to stop), so no scan is ever dropped; a write blocked for more
+      // than 5 s is reported every 5 s (rdogm/dds/lossless_write.hpp).
+      const rdogm::dds::WriteOutcome w =
+          scan_writes.write(writer, msg, "scan " + std::to_string(sent));
+      if (w == rdogm::dds::WriteOutcome::kNoReaders) {
+        return fail("subscriber lost while publishing scan " + std::to_string(sent));
       }
+      if (w == rdogm::dds::WriteOutcome::kGivenUp) break;
       ++sent;
       const auto now = std::chrono::steady_clock::now();
       if (now >= next_progress) {

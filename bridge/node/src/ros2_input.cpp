@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "rdogm/common/frames.hpp"
 #include "rdogm/radarscenes/geometry.hpp"
 
 namespace rdogm::bridge {
@@ -64,8 +65,6 @@ void readSensor(const YAML::Node& n, const std::string& where, RangeRateKind def
   if (n["range_rate_std_mps"]) s.mount.range_rate_std_mps = n["range_rate_std_mps"].as<double>();
   if (n["range_rate"]) s.range_rate = readRangeRate(n["range_rate"], where);
 }
-
-double wrap(double a) { return rdogm::radarscenes::wrapAngle(a); }
 
 }  // namespace
 
@@ -146,16 +145,16 @@ void Ros2InputConfig::validate() const {
     }
   };
   for (const auto& [name, s] : sensors) check(name, s);
-  check(convert::kVehicleFrame, base_link);
+  check(kVehicleFrame, base_link);
 }
 
 const Ros2Sensor* Ros2InputConfig::find(const std::string& frame_id) const {
-  if (frame_id == convert::kVehicleFrame) return &base_link;
+  if (frame_id == kVehicleFrame) return &base_link;
   const auto it = sensors.find(frame_id);
   return it == sensors.end() ? nullptr : &it->second;
 }
 
-bool OdometryBuffer::push(const convert::OdometrySample& sample) {
+bool OdometryBuffer::push(const OdometrySample& sample) {
   if (!samples_.empty() && sample.timestamp_us <= samples_.back().timestamp_us) return false;
   samples_.push_back(sample);
   while (samples_.size() > 2 && samples_.front().timestamp_us < sample.timestamp_us - history_us_) {
@@ -165,7 +164,7 @@ bool OdometryBuffer::push(const convert::OdometrySample& sample) {
 }
 
 EgoState OdometryBuffer::at(std::int64_t t_us) const {
-  auto toEgo = [](const convert::OdometrySample& s) {
+  auto toEgo = [](const OdometrySample& s) {
     EgoState e;
     e.x_m = s.x_m;
     e.y_m = s.y_m;
@@ -189,7 +188,7 @@ EgoState OdometryBuffer::at(std::int64_t t_us) const {
       e.x_m += r * (std::sin(last.yaw_rad + w * dt) - std::sin(last.yaw_rad));
       e.y_m -= r * (std::cos(last.yaw_rad + w * dt) - std::cos(last.yaw_rad));
     }
-    e.yaw_rad = wrap(last.yaw_rad + w * dt);
+    e.yaw_rad = wrapPi(last.yaw_rad + w * dt);
     return e;
   }
   // First sample later than t (binary search), then linear between it and its predecessor.
@@ -205,7 +204,7 @@ EgoState OdometryBuffer::at(std::int64_t t_us) const {
   EgoState e;
   e.x_m = a.x_m + f * (b.x_m - a.x_m);
   e.y_m = a.y_m + f * (b.y_m - a.y_m);
-  e.yaw_rad = wrap(a.yaw_rad + f * wrap(b.yaw_rad - a.yaw_rad));
+  e.yaw_rad = wrapPi(a.yaw_rad + f * wrapPi(b.yaw_rad - a.yaw_rad));
   e.vx_mps = a.vx_mps + f * (b.vx_mps - a.vx_mps);
   e.yaw_rate_rps = a.yaw_rate_rps + f * (b.yaw_rate_rps - a.yaw_rate_rps);
   return e;
@@ -237,7 +236,7 @@ std::string Ros2InputCounters::summary() const {
 }
 
 void assembleScan(const Ros2Sensor& sensor, bool points_in_vehicle_frame,
-                  const std::vector<convert::RadarPoint>& points, std::int64_t timestamp_us,
+                  const std::vector<RadarPoint>& points, std::int64_t timestamp_us,
                   const EgoState& ego, RadarScanData& scan) {
   const SensorMount& m = sensor.mount;
   scan.timestamp_us = timestamp_us;
@@ -282,7 +281,7 @@ void assembleScan(const Ros2Sensor& sensor, bool points_in_vehicle_frame,
 Ros2Input::Ros2Input(Ros2InputConfig config)
     : config_(std::move(config)), odometry_(config_.odometry_history_s) {}
 
-void Ros2Input::addOdometry(const convert::OdometrySample& sample) {
+void Ros2Input::addOdometry(const OdometrySample& sample) {
   ++period_.odometry;
   if (!odometry_.push(sample)) {
     ++period_.odometry_refused;
@@ -344,7 +343,7 @@ void Ros2Input::poll(double now_s, std::vector<RadarScanData>& out) {
     }
     const Ros2Sensor* sensor = config_.find(p.frame_id);
     out.emplace_back();
-    assembleScan(*sensor, p.frame_id == convert::kVehicleFrame, p.points, p.timestamp_us,
+    assembleScan(*sensor, p.frame_id == kVehicleFrame, p.points, p.timestamp_us,
                  odometry_.at(p.timestamp_us), out.back());
     if (extrapolate) ++period_.extrapolated;
     ++period_.published;

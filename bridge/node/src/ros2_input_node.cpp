@@ -16,6 +16,7 @@
 #include "rdogm/convert/convert.hpp"
 #include "rdogm/convert/ros2_input.hpp"
 #include "rdogm/dds/endpoint.hpp"
+#include "rdogm/dds/lossless_write.hpp"
 #include "rdogm/dds/shutdown.hpp"
 #include "rdogm/dds/topics.hpp"
 #include "rdogm_msgs/msg/RadarScanPubSubTypes.h"
@@ -79,7 +80,7 @@ int runRos2Input(const Ros2InputOptions& options) {
 
     auto onCloud = [&](const sensor_msgs::msg::PointCloud2& msg) {
       PendingScan p;
-      convert::RadarPointsInfo info;
+      RadarPointsInfo info;
       const std::string problem = convert::fromPointCloud2(msg, p.points, info);
       p.timestamp_us = convert::fromRosTime(msg.header().stamp());
       p.frame_id = msg.header().frame_id();
@@ -89,7 +90,7 @@ int runRos2Input(const Ros2InputOptions& options) {
     };
     auto onReturns = [&](const radar_msgs::msg::RadarScan& msg) {
       PendingScan p;
-      convert::RadarPointsInfo info;
+      RadarPointsInfo info;
       const std::string problem = convert::fromRadarReturns(msg, p.points, info);
       p.timestamp_us = convert::fromRosTime(msg.header().stamp());
       p.frame_id = msg.header().frame_id();
@@ -100,7 +101,7 @@ int runRos2Input(const Ros2InputOptions& options) {
     std::string odometry_problem;
     std::uint64_t odometry_invalid = 0;
     auto onOdometry = [&](const nav_msgs::msg::Odometry& msg) {
-      convert::OdometrySample sample;
+      OdometrySample sample;
       const std::string problem = convert::fromOdometry(msg, sample);
       std::lock_guard<std::mutex> lock(mutex);
       if (problem.empty()) {
@@ -137,6 +138,7 @@ int runRos2Input(const Ros2InputOptions& options) {
     std::vector<RadarScanData> ready;
     rdogm_msgs::msg::RadarScan msg;
     std::uint64_t write_failures = 0;
+    dds::LosslessWriteState scan_writes(dds::LosslessPolicy{"dogm_bridge"});
     while (!dds::shutdownRequested()) {
       if (options.duration_s > 0.0 &&
           std::chrono::duration<double>(Clock::now() - start).count() >= options.duration_s) {
@@ -149,13 +151,9 @@ int runRos2Input(const Ros2InputOptions& options) {
       }
       for (const RadarScanData& scan : ready) {
         convert::toMsg(scan, msg);
-        // Lossless writer: blocks while dogm_node is behind; retry until it catches up.
-        while (!writer.write(msg) && !dds::shutdownRequested()) {
-          if (writer.matchedReaders() == 0) {
-            ++write_failures;
-            break;
-          }
-        }
+        // Lossless writer: blocks while dogm_node is behind; retried until it catches up
+        // (rdogm/dds/lossless_write.hpp).
+        if (scan_writes.write(writer, msg) == dds::WriteOutcome::kNoReaders) ++write_failures;
       }
       const auto now = Clock::now();
       if (now >= next_log) {

@@ -91,13 +91,13 @@ std::vector<radarscenes::RadarRow> RadarModel::scan(const SimSensor& sensor, con
     const Box& b = t.state.box;
     const double dmin = boxDistance(sx, sy, b);
     if (dmin <= 1e-3 || dmin > 2.0 * m.max_range_m) continue;
-    const double ac = rs::wrapAngle(std::atan2(b.cy_m - sy, b.cx_m - sx) - syaw);
+    const double ac = rdogm::wrapPi(std::atan2(b.cy_m - sy, b.cx_m - sx) - syaw);
     const double c = std::cos(b.yaw_rad), s = std::sin(b.yaw_rad);
     double lo = 0.0, hi = 0.0;
     for (int k = 0; k < 4; ++k) {
       const double hx = (k & 1 ? 0.5 : -0.5) * b.length_m, hy = (k & 2 ? 0.5 : -0.5) * b.width_m;
       const double px = b.cx_m + c * hx - s * hy, py = b.cy_m + s * hx + c * hy;
-      const double rel = rs::wrapAngle(std::atan2(py - sy, px - sx) - syaw - ac);
+      const double rel = rdogm::wrapPi(std::atan2(py - sy, px - sx) - syaw - ac);
       lo = std::min(lo, rel);
       hi = std::max(hi, rel);
     }
@@ -136,7 +136,7 @@ std::vector<radarscenes::RadarRow> RadarModel::scan(const SimSensor& sensor, con
     r.rcs_dbsm = rcs;
     r.vr_compensated_mps = rs::compensateRangeRate(m, ego, r.vr_mps, r.azimuth_sc_rad);
     rs::sensorToCar(m, r.range_sc_m, r.azimuth_sc_rad, r.x_cc_m, r.y_cc_m);
-    rs::carToSequence(ego, r.x_cc_m, r.y_cc_m, r.x_seq_m, r.y_seq_m);
+    rdogm::vehicleToWorld(ego, r.x_cc_m, r.y_cc_m, r.x_seq_m, r.y_seq_m);
     r.track_id = track_id;
     r.label_id = label_id;
     rows.push_back(std::move(r));

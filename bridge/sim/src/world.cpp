@@ -20,7 +20,7 @@ TargetState MovingObject::stateAt(double t_s) const {
     s.box.cx_m = pose0.x_m + r * (std::sin(h) - std::sin(pose0.yaw_rad));
     s.box.cy_m = pose0.y_m + r * (std::cos(pose0.yaw_rad) - std::cos(h));
   }
-  s.box.yaw_rad = rs::wrapAngle(h);
+  s.box.yaw_rad = rdogm::wrapPi(h);
   s.box.length_m = length_m;
   s.box.width_m = width_m;
   s.vx_mps = speed_mps * std::cos(h);
@@ -34,7 +34,7 @@ namespace {
 Pose2 toWorld(const Pose2& origin, double x, double y, double yaw) {
   const double c = std::cos(origin.yaw_rad), s = std::sin(origin.yaw_rad);
   return {origin.x_m + c * x - s * y, origin.y_m + s * x + c * y,
-          rs::wrapAngle(origin.yaw_rad + yaw)};
+          rdogm::wrapPi(origin.yaw_rad + yaw)};
 }
 
 bool inSideStreet(const StreetSpec& st, double x0, double x1) {
@@ -143,7 +143,7 @@ std::vector<rs::OdometrySample> integrateEgo(const ScenarioConfig& sc, double du
     s.timestamp_us = sc.time_origin_us + static_cast<std::int64_t>(std::llround(t * 1e6));
     s.x_seq_m = x;
     s.y_seq_m = y;
-    s.yaw_seq_rad = rs::wrapAngle(yaw);
+    s.yaw_seq_rad = rdogm::wrapPi(yaw);
     s.vx_mps = v;
     s.yaw_rate_rps = v > 0.0 ? seg.yaw_rate_rps : 0.0;
     odo.push_back(s);

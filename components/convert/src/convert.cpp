@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "rdogm/common/frames.hpp"
+
 namespace rdogm::convert {
 
 namespace {
@@ -32,8 +34,7 @@ void setYaw(geometry_msgs::msg::Quaternion& q, double yaw) {
 }
 
 double yawOf(const geometry_msgs::msg::Quaternion& q) {
-  return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()),
-                    1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
+  return yawFromQuaternion(q.x(), q.y(), q.z(), q.w());
 }
 
 void setHeader(std_msgs::msg::Header& h, std::int64_t timestamp_us, const std::string& frame) {
@@ -57,7 +58,8 @@ builtin_interfaces::msg::Time toRosTime(std::int64_t timestamp_us) {
 }
 
 std::int64_t fromRosTime(const builtin_interfaces::msg::Time& t) {
-  return static_cast<std::int64_t>(t.sec()) * 1000000 + static_cast<std::int64_t>(t.nanosec()) / 1000;
+  return static_cast<std::int64_t>(t.sec()) * 1000000 +
+         static_cast<std::int64_t>(t.nanosec()) / 1000;
 }
 
 void toMsg(const RadarScanData& scan, rdogm_msgs::msg::RadarScan& msg) {
@@ -251,8 +253,8 @@ void toOccupancyGrid(const GridSnapshot& grid, nav_msgs::msg::OccupancyGrid& msg
   auto& data = msg.data();
   data.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    data[i] = occupancyValue(grid.p_unknown[i], grid.p_free[i], grid.p_static[i],
-                             grid.p_dynamic[i]);
+    data[i] =
+        occupancyValue(grid.p_unknown[i], grid.p_free[i], grid.p_static[i], grid.p_dynamic[i]);
   }
 }
 
@@ -317,11 +319,31 @@ std_msgs::msg::ColorRGBA classColor(ObjectClass c) {
   std_msgs::msg::ColorRGBA col;
   col.a(0.6f);
   switch (c) {
-    case ObjectClass::kCar: col.r(0.1f); col.g(0.5f); col.b(1.0f); break;
-    case ObjectClass::kLargeVehicle: col.r(0.6f); col.g(0.2f); col.b(0.9f); break;
-    case ObjectClass::kTwoWheeler: col.r(0.0f); col.g(0.8f); col.b(0.3f); break;
-    case ObjectClass::kPedestrian: col.r(1.0f); col.g(0.3f); col.b(0.2f); break;
-    case ObjectClass::kPedestrianGroup: col.r(1.0f); col.g(0.6f); col.b(0.0f); break;
+    case ObjectClass::kCar:
+      col.r(0.1f);
+      col.g(0.5f);
+      col.b(1.0f);
+      break;
+    case ObjectClass::kLargeVehicle:
+      col.r(0.6f);
+      col.g(0.2f);
+      col.b(0.9f);
+      break;
+    case ObjectClass::kTwoWheeler:
+      col.r(0.0f);
+      col.g(0.8f);
+      col.b(0.3f);
+      break;
+    case ObjectClass::kPedestrian:
+      col.r(1.0f);
+      col.g(0.3f);
+      col.b(0.2f);
+      break;
+    case ObjectClass::kPedestrianGroup:
+      col.r(1.0f);
+      col.g(0.6f);
+      col.b(0.0f);
+      break;
   }
   return col;
 }

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <optional>
 
+#include "rdogm/common/frames.hpp"
 #include "rdogm/convert/convert.hpp"
 
 namespace rdogm::convert {
@@ -249,10 +250,6 @@ std::string fromRadarReturns(const radar_msgs::msg::RadarScan& msg, std::vector<
     points.push_back(q);
   }
   return "";
-}
-
-double yawFromQuaternion(double x, double y, double z, double w) {
-  return std::atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
 }
 
 std::string fromOdometry(const nav_msgs::msg::Odometry& msg, OdometrySample& sample) {

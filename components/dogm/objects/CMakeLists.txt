@@ -5,6 +5,6 @@ add_library(rdogm_objects
   src/object_classifier.cpp
   src/object_extractor.cpp)
 target_include_directories(rdogm_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(rdogm_objects PUBLIC rdogm_dogm_core rdogm_hdbscan rdogm_common PRIVATE yaml-cpp)
+target_link_libraries(rdogm_objects PUBLIC rdogm_dogm_core rdogm_cluster rdogm_common rdogm_config PRIVATE yaml-cpp)
 target_compile_options(rdogm_objects PRIVATE ${RDOGM_WARNINGS})
 target_compile_features(rdogm_objects PUBLIC cxx_std_17)

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "cell_kernels.hpp"
+#include "rdogm/common/frames.hpp"
 #include "rdogm/dogm/probability.hpp"
 #include "state_block.hpp"
 
@@ -33,12 +34,6 @@ const char* statusName(UpdateStatus s) {
 }
 
 namespace {
-
-double wrapPi(double a) {
-  a = std::fmod(a + kPi, 2.0 * kPi);
-  if (a < 0) a += 2.0 * kPi;
-  return a - kPi;
-}
 
 bool finite(double v) { return std::isfinite(v); }
 

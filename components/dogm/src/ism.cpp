@@ -8,6 +8,7 @@
 #include <emmintrin.h>
 #endif
 
+#include "rdogm/common/frames.hpp"
 #include "rdogm/dogm/probability.hpp"
 
 // The per-cell lambdas of the sector pass are inlined into it (GCC does not on its own).
@@ -20,13 +21,6 @@
 namespace rdogm::dogm {
 
 namespace {
-double wrapPi(double a) {
-  // fmod, not a loop: a huge but finite yaw (3.7e228 rad, tests/fuzz) would never leave the loop
-  a = std::fmod(a + kPi, 2.0 * kPi);
-  if (a < 0) a += 2.0 * kPi;
-  return a - kPi;
-}
-
 // atan2 with a minimax polynomial, |error| < 1e-5 rad (far below the 0.5 deg sectors).
 double fastAtan2(double y, double x) {
   const double ax = std::fabs(x), ay = std::fabs(y);

@@ -2,6 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "rdogm/common/config.hpp"
+
 #include <cmath>
 #include <set>
 #include <sstream>
@@ -57,64 +59,22 @@ int DogmParams::gridCells() const {
 
 namespace {
 
+constexpr const char* kConfig = "dogm config";
+
 [[noreturn]] void fail(const std::string& key, const std::string& problem) {
-  throw ConfigError("dogm config: key '" + key + "': " + problem);
+  throw ConfigError(kConfig, "", key, problem);
 }
-
-// Reads the keys of one YAML map and refuses the ones nobody asked for.
-class MapReader {
- public:
-  MapReader(const YAML::Node& node, std::string prefix) : node_(node), prefix_(std::move(prefix)) {
-    if (node_ && !node_.IsMap()) fail(prefix_.empty() ? "<root>" : prefix_, "expected a map");
-  }
-  std::string key(const std::string& k) const { return prefix_.empty() ? k : prefix_ + "." + k; }
-
-  template <typename T>
-  void get(const std::string& k, T& out) {
-    seen_.insert(k);
-    if (!node_) return;
-    const YAML::Node v = node_[k];
-    if (!v) return;
-    if (!v.IsScalar()) fail(key(k), "expected a scalar value");
-    try {
-      out = v.as<T>();
-    } catch (const YAML::Exception&) {
-      fail(key(k), std::string("cannot parse '") + v.Scalar() + "' as " + typeName<T>());
-    }
-  }
-  YAML::Node sub(const std::string& k) {
-    seen_.insert(k);
-    if (!node_) return YAML::Node();
-    return node_[k];
-  }
-  bool has(const std::string& k) const { return node_ && node_[k]; }
-  void finish() const {
-    if (!node_) return;
-    for (const auto& kv : node_) {
-      const std::string k = kv.first.as<std::string>();
-      if (!seen_.count(k)) fail(key(k), "unknown key");
-    }
-  }
-
- private:
-  template <typename T>
-  static const char* typeName() {
-    if constexpr (std::is_same_v<T, bool>) return "a boolean";
-    if constexpr (std::is_same_v<T, std::string>) return "a string";
-    if constexpr (std::is_integral_v<T>) return "an integer";
-    return "a number";
-  }
-  YAML::Node node_;
-  std::string prefix_;
-  std::set<std::string> seen_;
-};
 
 }  // namespace
 
 DogmParams DogmParams::fromYaml(const YAML::Node& root) {
+  const config::Source source{kConfig, "", nullptr};
+  return fromYaml(root, source);
+}
+
+DogmParams DogmParams::fromYaml(const YAML::Node& root, const config::Source& source) {
   DogmParams p = defaults();
-  if (!root || root.IsNull()) return p;
-  MapReader r(root, "");
+  config::Section r(root, source);
   std::string mode_s = modeName(p.mode);
   r.get("mode", mode_s);
   if (mode_s == "radar_centric") {
@@ -122,11 +82,11 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root) {
   } else if (mode_s == "hsbof_rs") {
     p.applyMode(Mode::kHsbofRs);
   } else {
-    fail("mode", "'" + mode_s + "' is not one of radar_centric, hsbof_rs");
+    r.fail("mode", "'" + mode_s + "' is not one of radar_centric, hsbof_rs");
   }
 
   {  // explicit per-modification switches override the mode preset
-    MapReader m(r.sub("modifications"), "modifications");
+    config::Section m = r.sub("modifications");
     std::string ism_s = ismName(p.ism.type);
     m.get("ism", ism_s);
     if (ism_s == "radar_fov") {
@@ -134,7 +94,7 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root) {
     } else if (ism_s == "ray_cast") {
       p.ism.type = IsmType::kRayCast;
     } else {
-      fail("modifications.ism", "'" + ism_s + "' is not one of radar_fov, ray_cast");
+      m.fail("ism", "'" + ism_s + "' is not one of radar_fov, ray_cast");
     }
     m.get("rcs_weighting", p.state.rcs_weighting);
     m.get("measurement_correction", p.correction.enabled);
@@ -143,14 +103,14 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root) {
     m.finish();
   }
   {
-    MapReader m(r.sub("grid"), "grid");
+    config::Section m = r.sub("grid");
     m.get("size_m", p.grid.size_m);
     m.get("resolution_m", p.grid.resolution_m);
     m.get("recentre_cells", p.grid.recentre_cells);
     m.finish();
   }
   {
-    MapReader m(r.sub("ism"), "ism");
+    config::Section m = r.sub("ism");
     m.get("angular_bin_rad", p.ism.angular_bin_rad);
     m.get("angular_sigma_factor", p.ism.angular_sigma_factor);
     m.get("range_sigma_factor", p.ism.range_sigma_factor);
@@ -160,7 +120,7 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root) {
     m.finish();
   }
   {
-    MapReader m(r.sub("state"), "state");
+    config::Section m = r.sub("state");
     m.get("sigma_d_m", p.state.sigma_d_m);
     m.get("vr_threshold_mps", p.state.vr_threshold_mps);
     m.get("vr_noise_floor_mps", p.state.vr_noise_floor_mps);
@@ -170,7 +130,7 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root) {
     m.finish();
   }
   {
-    MapReader m(r.sub("correction"), "correction");
+    config::Section m = r.sub("correction");
     m.get("s_l", p.correction.s_l);
     m.get("d_l", p.correction.d_l);
     m.get("velocity_threshold_mps", p.correction.velocity_threshold_mps);
@@ -178,7 +138,7 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root) {
     m.finish();
   }
   {
-    MapReader m(r.sub("dynablox"), "dynablox");
+    config::Section m = r.sub("dynablox");
     m.get("t_static_cycles", p.dynablox.t_static_cycles);
     m.get("t_free_cycles", p.dynablox.t_free_cycles);
     m.get("free_confidence", p.dynablox.free_confidence);
@@ -188,11 +148,11 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root) {
     m.finish();
   }
   {
-    MapReader m(r.sub("particles"), "particles");
+    config::Section m = r.sub("particles");
     long long max_particles = p.particles.max_particles;
     m.get("max_particles", max_particles);
     if (max_particles < 1 || max_particles > 50000000LL) {
-      fail("particles.max_particles", "must be in [1, 50000000]");
+      m.fail("max_particles", "must be in [1, 50000000]");
     }
     p.particles.max_particles = static_cast<std::uint32_t>(max_particles);
     m.get("birth_per_cell", p.particles.birth_per_cell);
@@ -211,7 +171,7 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root) {
     m.finish();
   }
   {
-    MapReader m(r.sub("prediction"), "prediction");
+    config::Section m = r.sub("prediction");
     m.get("reference_dt_s", p.prediction.reference_dt_s);
     m.get("free_to_unknown", p.prediction.free_to_unknown);
     m.get("static_to_unknown", p.prediction.static_to_unknown);
@@ -219,20 +179,20 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root) {
     m.finish();
   }
   {
-    MapReader m(r.sub("time"), "time");
+    config::Section m = r.sub("time");
     m.get("max_gap_s", p.time.max_gap_s);
     long long max_det = p.time.max_detections;
     m.get("max_detections", max_det);
-    if (max_det < 1 || max_det > 100000000LL) fail("time.max_detections", "must be in [1, 1e8]");
+    if (max_det < 1 || max_det > 100000000LL) m.fail("max_detections", "must be in [1, 1e8]");
     p.time.max_detections = static_cast<std::uint32_t>(max_det);
     m.get("min_state_probability", p.time.min_state_probability);
     m.finish();
   }
   {
-    MapReader m(r.sub("compute"), "compute");
+    config::Section m = r.sub("compute");
     long long threads = p.compute.threads;
     m.get("threads", threads);
-    if (threads < 1 || threads > 2) fail("compute.threads", "must be 1 or 2");
+    if (threads < 1 || threads > 2) m.fail("threads", "must be 1 or 2");
     p.compute.threads = static_cast<int>(threads);
     m.finish();
   }
@@ -241,22 +201,15 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root) {
   return p;
 }
 
-DogmParams DogmParams::fromYamlFile(const std::string& path) {
-  YAML::Node root;
+DogmParams DogmParams::fromYamlFile(const std::string& path, config::KeyLog* log) {
+  const YAML::Node root = config::loadFile(kConfig, path);
+  const config::Source source{kConfig, path, log};
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError("dogm config: cannot read file '" + path + "'");
-  } catch (const YAML::Exception& e) {
-    throw ConfigError("dogm config: '" + path + "' is not valid YAML: " + e.what());
-  }
-  try {
-    return fromYaml(root);
+    return fromYaml(root, source);
   } catch (const ConfigError& e) {
-    // Name the file too (issue 10: one line naming file and problem).
-    const std::string m = e.what(), prefix = "dogm config: ";
-    throw ConfigError(prefix + "'" + path +
-                      "': " + (m.rfind(prefix, 0) == 0 ? m.substr(prefix.size()) : m));
+    // validate() does not know the file: name it too (one line: file, key, problem).
+    if (!e.file().empty() || e.key().empty()) throw;
+    throw ConfigError(kConfig, path, e.key(), e.problem());
   }
 }
 

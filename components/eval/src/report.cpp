@@ -39,13 +39,18 @@ std::string renderReportMarkdown(const std::vector<ReportRun>& runs, const Repor
   o << "# " << ctx.title << "\n\n";
   if (!ctx.dataset.empty()) o << "Dataset: `" << ctx.dataset << "`\n\n";
 
-  o << "## Runs\n\n| run | mode | sequences | frames | cycle median (ms) | cycle p99 (ms) |\n"
-    << "|---|---|---|---|---|---|\n";
+  o << "## Runs\n\n| run | mode | sequences | frames |"
+    << (ctx.cycle_times ? " cycle median (ms) | cycle p99 (ms) |\n|---|---|---|---|---|---|\n"
+                        : "\n|---|---|---|---|\n");
   for (const auto& r : runs) {
     const auto& m = r.metrics;
     o << "| " << runLabel(r) << " | " << m.mode << " | " << joined(m.sequences) << " | " << m.frames
-      << " | " << fmt(m.timing_ms.cycle_median_ms, 2) << " | " << fmt(m.timing_ms.cycle_p99_ms, 2)
-      << " |\n";
+      << " |";
+    if (ctx.cycle_times) {
+      o << " " << fmt(m.timing_ms.cycle_median_ms, 2) << " | " << fmt(m.timing_ms.cycle_p99_ms, 2)
+        << " |";
+    }
+    o << "\n";
   }
 
   o << "\n## Table I: tracking accuracy (class-agnostic)\n\n"

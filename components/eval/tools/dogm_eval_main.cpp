@@ -1,5 +1,5 @@
 // dogm_eval: offline, in-process evaluation of the DOGM (or of any detector's objects.csv) over a
-// RadarScenes-layout dataset — paper Tables I and II. No DDS. See INTERFACES.md and
+// RadarScenes-layout dataset — paper Tables I and II. No DDS. See docs/interfaces.md and
 // docs/evaluation.md.
 #include <CLI/CLI.hpp>
 
@@ -20,8 +20,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "rdogm/dogm/dogm_filter.hpp"
-#include "rdogm/dogm/object_extractor.hpp"
+#include "rdogm/dogm/pipeline.hpp"
 #include "rdogm/eval/evaluator.hpp"
 #include "rdogm/eval/gt_window.hpp"
 #include "rdogm/eval/matching.hpp"
@@ -363,8 +362,10 @@ int run(const Options& opt) {
     eval::GtWindowConfig wcfg;
     wcfg.window_s = opt.gt_window_s;
     eval::SequenceGroundTruth ground_truth(gt_path.string(), have_gt_file, wcfg);
-    dogm::DogmFilter filter(params, opt.seed);
-    dogm::ObjectExtractor extractor(oparams);
+    // The same road as dogm_node's: filter, object extraction, tracks reset with the filter.
+    dogm::Pipeline pipeline(params, oparams, opt.seed);
+    const dogm::DogmFilter& filter = pipeline.filter();
+    const dogm::ObjectExtractor& extractor = pipeline.extractor();
     radarscenes::ScanRecord rec;
     std::vector<eval::LabelledPoint> pts;
     eval::EvalFrame frame;
@@ -387,14 +388,13 @@ int run(const Options& opt) {
       frame.timestamp_us = t;
       eval::GridBounds bounds;
       if (!predictions_mode) {
-        const auto c0 = std::chrono::steady_clock::now();
-        filter.update(rec.scan);
-        const auto c1 = std::chrono::steady_clock::now();
-        frame.predictions = extractor.extract(filter, t);
-        const auto c2 = std::chrono::steady_clock::now();
-        const double cycle_ms = std::chrono::duration<double, std::milli>(c2 - c0).count();
-        evaluator.addCycleTimeMs(cycle_ms);
-        diag.extract_ms.push_back(std::chrono::duration<double, std::milli>(c2 - c1).count());
+        // A skipped scan (time backwards, unusable pose) changes nothing: the frame scores the
+        // objects of the unchanged state.
+        const dogm::ScanOutcome& outcome = pipeline.process(rec.scan);
+        frame.predictions = pipeline.objects();
+        const double extract_ms = outcome.extract ? pipeline.lastExtractMs() : 0.0;
+        evaluator.addCycleTimeMs(outcome.update_ms + extract_ms);
+        if (outcome.extract) diag.extract_ms.push_back(extract_ms);
         const auto& st = extractor.lastStats();
         diag.sum_clusters += static_cast<double>(st.clusters);
         diag.sum_clustered_particles += static_cast<double>(st.clustered_particles);

@@ -166,11 +166,11 @@ void RecorderCore::finish() {
     ctx.gt_source = "point labels (track_id groups in the frame's window)";
     ctx.centre_definition = "mean of the track's labelled points in the window";
   }
-  ctx.grid_description = have_grid_ ? std::to_string(grid_.width) + " x " +
-                                          std::to_string(grid_.height) + " cells at " +
-                                          std::to_string(grid_.resolution_m) +
-                                          " m, centred on the ego vehicle"
-                                    : "no grid received";
+  ctx.grid_description = have_grid_
+                             ? std::to_string(grid_.width) + " x " + std::to_string(grid_.height) +
+                                   " cells at " + std::to_string(grid_.resolution_m) +
+                                   " m, centred on the ego vehicle"
+                             : "no grid received";
   ctx.score_definition = "as published by dogm_node (particle age and weight)";
   ctx.notes.push_back("Grids and objects received over DDS: " + std::to_string(frames_) + " of " +
                       std::to_string(expected_) + " scans of the sequence" +
@@ -181,9 +181,10 @@ void RecorderCore::finish() {
                                                   " frames scored without their grid"
                                             : std::string()) +
                       ".");
+  ctx.cycle_times = false;
   ctx.notes.push_back(
-      "timing_ms is 0: cycle times are measured in-process (dogm_eval) and logged by dogm_node, "
-      "not carried over DDS.");
+      "Cycle times are not carried over DDS (metrics.json has timing_ms 0): dogm_node logs its "
+      "cycle median in its status line (logs/dogm_node.log), dogm_eval measures it in-process.");
   const std::string md = eval::renderReportMarkdown({eval::ReportRun{opt_.mode, m}}, ctx);
   std::ofstream(out / "report.md.tmp") << md;
   fs::rename(out / "report.md.tmp", out / "report.md");

@@ -2,67 +2,19 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "rdogm/common/config.hpp"
+
 #include <cmath>
-#include <set>
-#include <type_traits>
 
 namespace rdogm::static_map {
 
 namespace {
 
+constexpr const char* kConfig = "static_map config";
+
 [[noreturn]] void fail(const std::string& key, const std::string& problem) {
-  throw ConfigError("static_map config: key '" + key + "': " + problem);
+  throw ConfigError(kConfig, "", key, problem);
 }
-
-// Reads the keys of one YAML map and refuses the ones nobody asked for.
-class MapReader {
- public:
-  MapReader(const YAML::Node& node, std::string prefix) : node_(node), prefix_(std::move(prefix)) {
-    if (node_ && !node_.IsNull() && !node_.IsMap()) {
-      fail(prefix_.empty() ? "<root>" : prefix_, "expected a map");
-    }
-  }
-  std::string key(const std::string& k) const { return prefix_.empty() ? k : prefix_ + "." + k; }
-
-  template <typename T>
-  void get(const std::string& k, T& out) {
-    seen_.insert(k);
-    if (!node_ || node_.IsNull()) return;
-    const YAML::Node v = node_[k];
-    if (!v) return;
-    if (!v.IsScalar()) fail(key(k), "expected a scalar value");
-    try {
-      out = v.as<T>();
-    } catch (const YAML::Exception&) {
-      fail(key(k), "cannot parse '" + v.Scalar() + "' as " + typeName<T>());
-    }
-    if constexpr (std::is_floating_point_v<T>) {
-      if (!std::isfinite(out)) fail(key(k), "must be finite");
-    }
-  }
-  YAML::Node sub(const std::string& k) {
-    seen_.insert(k);
-    if (!node_ || node_.IsNull()) return YAML::Node();
-    return node_[k];
-  }
-  void finish() const {
-    if (!node_ || node_.IsNull()) return;
-    for (const auto& kv : node_) {
-      const std::string k = kv.first.as<std::string>();
-      if (!seen_.count(k)) fail(key(k), "unknown key");
-    }
-  }
-
- private:
-  template <typename T>
-  static const char* typeName() {
-    if constexpr (std::is_integral_v<T>) return "an integer";
-    return "a number";
-  }
-  YAML::Node node_;
-  std::string prefix_;
-  std::set<std::string> seen_;
-};
 
 void requireOpenUnit(const std::string& key, double v) {
   if (!(v > 0.0 && v < 1.0)) fail(key, "must be in (0, 1)");
@@ -70,44 +22,41 @@ void requireOpenUnit(const std::string& key, double v) {
 
 }  // namespace
 
-StaticMapParams StaticMapParams::fromYamlFile(const std::string& path) {
-  YAML::Node root;
+StaticMapParams StaticMapParams::fromYamlFile(const std::string& path, config::KeyLog* log) {
+  const YAML::Node root = config::loadFile(kConfig, path);
+  const config::Source source{kConfig, path, log};
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError("static_map config: cannot read '" + path + "'");
-  } catch (const YAML::Exception& e) {
-    throw ConfigError("static_map config: '" + path + "': " + e.what());
-  }
-  try {
-    return fromYaml(root);
+    return fromYaml(root, source);
   } catch (const ConfigError& e) {
-    // Name the file too (issue 10: one line naming file and problem).
-    const std::string m = e.what(), prefix = "static_map config: ";
-    throw ConfigError(prefix + "'" + path + "': " +
-                      (m.rfind(prefix, 0) == 0 ? m.substr(prefix.size()) : m));
+    // validate() does not know the file: name it too (one line: file, key, problem).
+    if (!e.file().empty() || e.key().empty()) throw;
+    throw ConfigError(kConfig, path, e.key(), e.problem());
   }
 }
 
 StaticMapParams StaticMapParams::fromYaml(const YAML::Node& root) {
+  const config::Source source{kConfig, "", nullptr};
+  return fromYaml(root, source);
+}
+
+StaticMapParams StaticMapParams::fromYaml(const YAML::Node& root, const config::Source& source) {
   StaticMapParams p;
-  if (!root || root.IsNull()) return p;
-  MapReader r(root, "");
+  config::Section r(root, source);
   {
-    MapReader m(r.sub("map"), "map");
+    config::Section m = r.sub("map");
     m.get("resolution_m", p.map.resolution_m);
     m.get("z_min_m", p.map.z_min_m);
     m.get("z_max_m", p.map.z_max_m);
     m.finish();
   }
   {
-    MapReader m(r.sub("classify"), "classify");
+    config::Section m = r.sub("classify");
     m.get("static_min_prob", p.classify.static_min_prob);
     m.get("free_min_prob", p.classify.free_min_prob);
     m.finish();
   }
   {
-    MapReader m(r.sub("sensor_model"), "sensor_model");
+    config::Section m = r.sub("sensor_model");
     m.get("prob_hit", p.sensor.prob_hit);
     m.get("prob_miss", p.sensor.prob_miss);
     m.get("clamping_min", p.sensor.clamping_min);
@@ -116,13 +65,13 @@ StaticMapParams StaticMapParams::fromYaml(const YAML::Node& root) {
     m.finish();
   }
   {
-    MapReader m(r.sub("update"), "update");
+    config::Section m = r.sub("update");
     m.get("min_cell_interval_s", p.update.min_cell_interval_s);
     m.get("min_static_observations", p.update.min_static_observations);
     m.finish();
   }
   {
-    MapReader m(r.sub("node"), "node");
+    config::Section m = r.sub("node");
     m.get("publish_period_s", p.node.publish_period_s);
     m.get("log_period_s", p.node.log_period_s);
     m.get("queue_depth", p.node.queue_depth);

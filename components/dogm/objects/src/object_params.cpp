@@ -2,61 +2,18 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "rdogm/common/config.hpp"
+
 #include <cmath>
-#include <set>
-#include <type_traits>
 
 namespace rdogm::dogm {
 namespace {
 
+constexpr const char* kConfig = "objects config";
+
 [[noreturn]] void fail(const std::string& key, const std::string& problem) {
-  throw ConfigError("objects config: key '" + key + "': " + problem);
+  throw ConfigError(kConfig, "", key, problem);
 }
-
-// Reads the keys of one YAML map and refuses unknown ones.
-class Section {
- public:
-  Section(const YAML::Node& node, std::string prefix) : node_(node), prefix_(std::move(prefix)) {
-    if (node_ && !node_.IsMap()) fail(prefix_.empty() ? "<root>" : prefix_, "expected a map");
-  }
-  std::string key(const std::string& k) const { return prefix_.empty() ? k : prefix_ + "." + k; }
-
-  template <typename T>
-  void get(const std::string& k, T& out) {
-    seen_.insert(k);
-    if (!node_) return;
-    const YAML::Node v = node_[k];
-    if (!v) return;
-    if (!v.IsScalar()) fail(key(k), "expected a scalar value");
-    try {
-      if constexpr (std::is_same_v<T, std::size_t>) {
-        const long long x = v.as<long long>();
-        if (x < 0) fail(key(k), "must be >= 0");
-        out = static_cast<std::size_t>(x);
-      } else {
-        out = v.as<T>();
-      }
-    } catch (const YAML::Exception&) {
-      fail(key(k), "cannot parse '" + v.Scalar() + "'");
-    }
-  }
-  YAML::Node sub(const std::string& k) {
-    seen_.insert(k);
-    return node_ ? node_[k] : YAML::Node();
-  }
-  void finish() const {
-    if (!node_) return;
-    for (const auto& kv : node_) {
-      const std::string k = kv.first.as<std::string>();
-      if (!seen_.count(k)) fail(key(k), "unknown key");
-    }
-  }
-
- private:
-  YAML::Node node_;
-  std::string prefix_;
-  std::set<std::string> seen_;
-};
 
 void positive(const char* key, double v) {
   if (!std::isfinite(v) || v <= 0.0) fail(key, "must be a finite number > 0");
@@ -70,23 +27,28 @@ void unit(const char* key, double v) {
 
 }  // namespace
 
-ObjectParams ObjectParams::fromYamlFile(const std::string& path) {
-  YAML::Node root;
+ObjectParams ObjectParams::fromYamlFile(const std::string& path, config::KeyLog* log) {
+  const YAML::Node root = config::loadFile(kConfig, path);
+  const config::Source source{kConfig, path, log};
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError("objects config: cannot read '" + path + "'");
-  } catch (const YAML::Exception& e) {
-    throw ConfigError("objects config: '" + path + "': " + e.msg);
+    return fromYaml(root, source);
+  } catch (const ConfigError& e) {
+    // validate() does not know the file: name it too (one line: file, key, problem).
+    if (!e.file().empty() || e.key().empty()) throw;
+    throw ConfigError(kConfig, path, e.key(), e.problem());
   }
-  return fromYaml(root);
 }
 
 ObjectParams ObjectParams::fromYaml(const YAML::Node& root) {
+  const config::Source source{kConfig, "", nullptr};
+  return fromYaml(root, source);
+}
+
+ObjectParams ObjectParams::fromYaml(const YAML::Node& root, const config::Source& source) {
   ObjectParams p;
-  Section r(root, "");
+  config::Section r(root, source);
   {
-    Section s(r.sub("cells"), "cells");
+    config::Section s = r.sub("cells");
     s.get("min_p_dynamic", p.cells.min_p_dynamic);
     s.get("min_cell_speed_mps", p.cells.min_cell_speed_mps);
     s.get("max_since_occupied_s", p.cells.max_since_occupied_s);
@@ -94,7 +56,7 @@ ObjectParams ObjectParams::fromYaml(const YAML::Node& root) {
     s.finish();
   }
   {
-    Section s(r.sub("cluster"), "cluster");
+    config::Section s = r.sub("cluster");
     s.get("min_cluster_size", p.cluster.min_cluster_size);
     s.get("min_samples", p.cluster.min_samples);
     std::string sel = p.cluster.leaf_selection ? "leaf" : "eom";
@@ -104,7 +66,7 @@ ObjectParams ObjectParams::fromYaml(const YAML::Node& root) {
     } else if (sel == "eom") {
       p.cluster.leaf_selection = false;
     } else {
-      fail("cluster.selection", "must be 'eom' or 'leaf' (got '" + sel + "')");
+      s.fail("selection", "must be 'eom' or 'leaf' (got '" + sel + "')");
     }
     s.get("allow_single_cluster", p.cluster.allow_single_cluster);
     s.get("root_member_max_distance_m", p.cluster.root_member_max_distance_m);
@@ -114,7 +76,7 @@ ObjectParams ObjectParams::fromYaml(const YAML::Node& root) {
     s.finish();
   }
   {
-    Section s(r.sub("filter"), "filter");
+    config::Section s = r.sub("filter");
     s.get("min_cells", p.filter.min_cells);
     s.get("min_particles", p.filter.min_particles);
     s.get("min_speed_mps", p.filter.min_speed_mps);
@@ -126,19 +88,19 @@ ObjectParams ObjectParams::fromYaml(const YAML::Node& root) {
     s.finish();
   }
   {
-    Section s(r.sub("velocity"), "velocity");
+    config::Section s = r.sub("velocity");
     s.get("min_particle_age_s", p.velocity.min_particle_age_s);
     s.finish();
   }
   {
-    Section s(r.sub("score"), "score");
+    config::Section s = r.sub("score");
     s.get("age_tau_s", p.score.age_tau_s);
     s.get("mass_tau", p.score.mass_tau);
     s.get("age_share", p.score.age_share);
     s.finish();
   }
   {
-    Section s(r.sub("classes"), "classes");
+    config::Section s = r.sub("classes");
     s.get("large_min_length_m", p.classes.large_min_length_m);
     s.get("pedestrian_max_speed_mps", p.classes.pedestrian_max_speed_mps);
     s.get("pedestrian_max_length_m", p.classes.pedestrian_max_length_m);
@@ -150,7 +112,7 @@ ObjectParams ObjectParams::fromYaml(const YAML::Node& root) {
     s.finish();
   }
   {
-    Section s(r.sub("tracking"), "tracking");
+    config::Section s = r.sub("tracking");
     s.get("gate_m", p.tracking.gate_m);
     s.get("max_coast_s", p.tracking.max_coast_s);
     s.get("extent_alpha", p.tracking.extent_alpha);

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "rdogm/common/radar_input.hpp"
 #include "rdogm/common/types.hpp"
-#include "rdogm/convert/ros2_input.hpp"
 
 namespace rdogm::bridge {
 
@@ -54,7 +54,7 @@ class OdometryBuffer {
       : history_us_(static_cast<std::int64_t>(history_s * 1e6)) {}
 
   /// Appends a sample; false (and nothing changes) when it is not later than the newest one.
-  bool push(const convert::OdometrySample& sample);
+  bool push(const OdometrySample& sample);
   bool empty() const { return samples_.empty(); }
   std::size_t size() const { return samples_.size(); }
   std::int64_t newestUs() const { return samples_.back().timestamp_us; }
@@ -67,7 +67,7 @@ class OdometryBuffer {
 
  private:
   std::int64_t history_us_;
-  std::deque<convert::OdometrySample> samples_;
+  std::deque<OdometrySample> samples_;
 };
 
 /// Counters of the ROS 2 input (one log period or the whole run).
@@ -91,7 +91,7 @@ struct Ros2InputCounters {
 struct PendingScan {
   std::int64_t timestamp_us = 0;
   std::string frame_id;
-  std::vector<convert::RadarPoint> points;
+  std::vector<RadarPoint> points;
   double received_s = 0.0;  ///< wall (steady) clock time of arrival, seconds
 };
 
@@ -101,7 +101,7 @@ struct PendingScan {
 /// base_link: range/azimuth relative to the base_link mounting. The other range rate follows
 /// from vr_compensated = vr + (vx − ω·my)·cos(az + yaw) + ω·mx·sin(az + yaw).
 void assembleScan(const Ros2Sensor& sensor, bool points_in_vehicle_frame,
-                  const std::vector<convert::RadarPoint>& points, std::int64_t timestamp_us,
+                  const std::vector<RadarPoint>& points, std::int64_t timestamp_us,
                   const EgoState& ego, RadarScanData& scan);
 
 /// The ROS 2 input state machine: radar messages and odometry in (any thread, under the caller's
@@ -110,7 +110,7 @@ class Ros2Input {
  public:
   explicit Ros2Input(Ros2InputConfig config);
 
-  void addOdometry(const convert::OdometrySample& sample);
+  void addOdometry(const OdometrySample& sample);
   /// A parsed radar message; `problem` non-empty when the parser refused it. A leading '/' of
   /// the frame_id is ignored.
   void addRadar(PendingScan scan, bool is_cloud, const std::string& problem,

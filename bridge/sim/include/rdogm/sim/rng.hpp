@@ -1,39 +1,20 @@
-// Deterministic random numbers (xoshiro256**, Box–Muller): identical sequences on every platform
-// and standard library, so the same seed gives byte-identical datasets.
+// The simulator's random numbers: the project's xoshiro256** with Box–Muller normals, Poisson
+// counts and hex ids. Identical sequences on every platform, so the same seed gives byte-identical
+// datasets.
 #pragma once
 
 #include <cmath>
 #include <cstdint>
 #include <string>
 
+#include "rdogm/common/xoshiro.hpp"
+
 namespace rdogm::sim {
 
-class Rng {
+/// xoshiro256** (rdogm/common/xoshiro.hpp) with the distributions the simulator draws.
+class Rng : public Xoshiro256 {
  public:
-  explicit Rng(std::uint64_t seed) {
-    std::uint64_t x = seed;
-    for (auto& s : state_) s = splitmix64(x);
-  }
-  static std::uint64_t splitmix64(std::uint64_t& x) {
-    std::uint64_t z = (x += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  std::uint64_t next() {
-    const std::uint64_t result = rotl(state_[1] * 5, 7) * 9;
-    const std::uint64_t t = state_[1] << 17;
-    state_[2] ^= state_[0];
-    state_[3] ^= state_[1];
-    state_[1] ^= state_[2];
-    state_[0] ^= state_[3];
-    state_[2] ^= t;
-    state_[3] = rotl(state_[3], 45);
-    return result;
-  }
-  /// Uniform in [0, 1).
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+  explicit Rng(std::uint64_t seed) : Xoshiro256(seed) {}
   /// Standard normal (Box–Muller).
   double normal() {
     if (has_spare_) {
@@ -81,8 +62,6 @@ class Rng {
   }
 
  private:
-  static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-  std::uint64_t state_[4];
   bool has_spare_ = false;
   double spare_ = 0.0;
 };

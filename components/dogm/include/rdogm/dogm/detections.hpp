@@ -7,6 +7,7 @@
 #include <limits>
 #include <vector>
 
+#include "rdogm/common/frames.hpp"
 #include "rdogm/common/types.hpp"
 
 namespace rdogm::dogm {
@@ -18,8 +19,6 @@ struct SensorPose {
   double yaw_rad = 0.0;
 };
 
-/// Vehicle frame -> world frame with the ego pose (rotation by the ego yaw, then translation).
-inline void vehicleToWorld(const EgoState& ego, double xv, double yv, double& xw, double& yw);
 SensorPose sensorWorldPose(const EgoState& ego, const SensorMount& mount);
 
 /// Eq. 4 for every detection of a scan, structure of arrays, world frame.
@@ -61,13 +60,6 @@ class DetectionIndex {
 };
 
 // ---- inline implementations ----
-inline void vehicleToWorld(const EgoState& ego, double xv, double yv, double& xw, double& yw) {
-  const double c = std::cos(ego.yaw_rad);
-  const double s = std::sin(ego.yaw_rad);
-  xw = ego.x_m + c * xv - s * yv;
-  yw = ego.y_m + s * xv + c * yv;
-}
-
 inline int DetectionIndex::bucketX(double x) const {
   const double t = (x - x0_) * inv_bucket_;  // clamped first, so truncation equals floor
   return t <= 0.0 ? 0 : (t >= nb_ ? nb_ - 1 : static_cast<int>(t));

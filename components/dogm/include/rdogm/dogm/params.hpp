@@ -1,5 +1,6 @@
-// Parameters of the DOGM core. One struct, one home for every value: config/dogm.yaml.
-// SI units everywhere (metres, seconds, m/s, radians).
+// Parameters of the DOGM core. One home for every value: config/dogm.yaml. The defaults below are
+// that file's values (tests/common/config_test.cpp fails when the two differ), so code that starts
+// from defaults() runs the filter dogm_node runs. SI units (metres, seconds, m/s, radians).
 #pragma once
 
 #include <cstdint>
@@ -7,16 +8,16 @@
 #include <string>
 #include <vector>
 
+#include "rdogm/common/config_error.hpp"
+
 namespace YAML {
 class Node;
 }
 
 namespace rdogm::dogm {
 
-/// Refused configuration; what() names the key and the problem.
-struct ConfigError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+/// Refused configuration; what() names the file, the key and the problem.
+using ConfigError = rdogm::ConfigError;
 
 /// Preset of the paper's two variants (Section IV-A): the radar-centric DOGM and the baseline.
 enum class Mode { kRadarCentric, kHsbofRs };
@@ -54,7 +55,7 @@ struct StateParams {
   double free_mass_max = 1.0;  ///< free evidence of one scan is at most this (radars miss targets)
   /// A cell measured occupied takes no free evidence from any scan for this long afterwards (a
   /// radar that misses an object is no evidence against another that saw it); 0 = off.
-  double occupied_hold_s = 0.0;
+  double occupied_hold_s = 0.2;
 };
 
 struct CorrectionParams {
@@ -76,8 +77,8 @@ struct DynabloxParams {
   /// converted) clears the free history of the cells within neighbour_radius_cells, so structure
   /// that has been there all along cannot reveal its own edge as "appeared in free space".
   /// 0 = off (the paper's rule as printed).
-  int neighbour_static_cycles = 0;
-  int neighbour_radius_cells = 1;  ///< Chebyshev radius of that neighbourhood
+  int neighbour_static_cycles = 10;
+  int neighbour_radius_cells = 5;  ///< Chebyshev radius of that neighbourhood
 };
 
 struct ParticleParams {
@@ -92,7 +93,7 @@ struct ParticleParams {
   /// Share of births whose tangential velocity comes from a fit of the range rates around the
   /// cell's detection (one rigid velocity through the scan's neighbouring range rates); the rest
   /// draw it from the uniform prior. 0 = off (docs/algorithm.md).
-  double birth_fit_share = 0.0;
+  double birth_fit_share = 0.75;
   double birth_fit_radius_m = 2.0;       ///< detections of the fit: this close to the cell's one
   double birth_fit_max_sigma_mps = 5.0;  ///< fit used only when its tangential 1-sigma is below
   double epsilon = 0.01;                 ///< eq. 16
@@ -135,7 +136,7 @@ struct DogmParams {
   TimeParams time;
   ComputeParams compute;
 
-  /// The paper's values, radar-centric mode.
+  /// The shipped values (config/dogm.yaml), radar-centric mode.
   static DogmParams defaults();
   /// Sets the per-modification switches to the preset of `m` (mode itself too).
   void applyMode(Mode m);
@@ -145,8 +146,11 @@ struct DogmParams {
   /// The warning a tool prints when its --mode `cli_mode` is about to applyMode() over such an
   /// ablation (naming the switches it resets); empty when there is none.
   std::string modeResetWarning(const std::string& tool, const std::string& cli_mode) const;
-  static DogmParams fromYamlFile(const std::string& path);
+  /// Reads config/dogm.yaml (or another file of its layout); absent keys keep the defaults().
+  /// With `log`, every key read is recorded with the value in effect (tests/common).
+  static DogmParams fromYamlFile(const std::string& path, config::KeyLog* log = nullptr);
   static DogmParams fromYaml(const YAML::Node& root);
+  static DogmParams fromYaml(const YAML::Node& root, const config::Source& source);
   void validate() const;
 
   int gridCells() const;  ///< cells along one side

@@ -1,33 +1,22 @@
-// Cheap deterministic random numbers: xoshiro256** seeded by splitmix64 (same seed, same stream).
+// The filter's random numbers: the project's xoshiro256** (same seed, same stream) with cheap
+// bell-shaped process noise and Marsaglia normals.
 #pragma once
 
 #include <cmath>
 #include <cstdint>
 
+#include "rdogm/common/xoshiro.hpp"
+
 namespace rdogm::dogm {
 
-class Rng {
+/// xoshiro256** (rdogm/common/xoshiro.hpp) with the distributions the filter draws.
+class Rng : public Xoshiro256 {
  public:
-  explicit Rng(std::uint64_t seed = 1) { reseed(seed); }
+  explicit Rng(std::uint64_t seed = 1) : Xoshiro256(seed) {}
   void reseed(std::uint64_t seed) {
-    std::uint64_t z = seed;
-    for (auto& s : s_) s = splitmix(z);
+    Xoshiro256::reseed(seed);
     has_spare_ = false;
   }
-  std::uint64_t next() {
-    const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
-    const std::uint64_t t = s_[1] << 17;
-    s_[2] ^= s_[0];
-    s_[3] ^= s_[1];
-    s_[1] ^= s_[2];
-    s_[0] ^= s_[3];
-    s_[2] ^= t;
-    s_[3] = rotl(s_[3], 45);
-    return result;
-  }
-  /// Uniform in [0, 1).
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
   /// Zero mean, unit variance, bell-shaped (Irwin-Hall sum of four uniforms, |x| <= 3.46):
   /// cheap process noise for the particle prediction.
   double approxNormal() {
@@ -60,14 +49,6 @@ class Rng {
   }
 
  private:
-  static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-  static std::uint64_t splitmix(std::uint64_t& x) {
-    std::uint64_t z = (x += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  std::uint64_t s_[4];
   double spare_ = 0.0;
   bool has_spare_ = false;
 };

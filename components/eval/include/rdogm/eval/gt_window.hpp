@@ -50,8 +50,8 @@ struct GtWindowConfig {
   double window_s = 0.5;
   /// Velocity from points needs the track's points to span at least this long (else unknown, 0).
   double min_velocity_span_s = 0.1;
-  /// false (default, INTERFACES.md): centre = mean of the window's points. true: the fitted centre
-  /// track (below) evaluated at the frame time, removing the ~v·window/2 lag of the mean.
+  /// false (default, docs/interfaces.md): centre = mean of the window's points. true: the fitted
+  /// centre track (below) evaluated at the frame time, removing the ~v·window/2 lag of the mean.
   bool centre_at_frame_time = false;
 };
 

@@ -1,4 +1,4 @@
-// metrics.json exactly as INTERFACES.md (dogm_eval): keys, order and value ranges.
+// metrics.json exactly as docs/interfaces.md (dogm_eval): keys, order and value ranges.
 #pragma once
 
 #include <string>

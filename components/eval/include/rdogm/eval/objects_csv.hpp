@@ -1,5 +1,5 @@
-// objects.csv (predictions, INTERFACES.md) and objects_gt.csv (the simulator's exact ground truth):
-// strict readers that name file, line and field on error, and writers.
+// objects.csv (predictions, docs/interfaces.md) and objects_gt.csv (the simulator's exact ground
+// truth): strict readers that name file, line and field on error, and writers.
 #pragma once
 
 #include <cstdint>

@@ -25,6 +25,9 @@ struct ReportContext {
   std::string grid_description;    ///< e.g. "100 m × 100 m at 0.2 m, centred on the ego vehicle"
   std::string score_definition;    ///< how the prediction score (confidence) is made
   std::vector<std::string> notes;  ///< extra lines, each a bullet
+  /// The runs table shows the cycle time columns (false where no cycle time was measured, e.g.
+  /// the recorder's report of what came over DDS).
+  bool cycle_times = true;
 };
 
 /// Markdown text. Runs are shown side by side (one row per run) in each table; the paper's rows

@@ -5,15 +5,16 @@
 #include <stdexcept>
 #include <string>
 
+#include "rdogm/common/config_error.hpp"
+
 namespace YAML {
 class Node;
 }
 
 namespace rdogm::static_map {
 
-struct ConfigError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+/// Refused configuration; what() names the file, the key and the problem.
+using ConfigError = rdogm::ConfigError;
 
 /// Voxel geometry of the map.
 struct MapGeometry {
@@ -65,8 +66,11 @@ struct StaticMapParams {
   NodeParams node;
 
   /// Throws ConfigError naming the key for an unreadable file, unknown keys and bad values.
-  static StaticMapParams fromYamlFile(const std::string& path);
+  /// Absent keys keep the defaults. With `log`, every key read is recorded with the value in
+  /// effect (tests/common).
+  static StaticMapParams fromYamlFile(const std::string& path, config::KeyLog* log = nullptr);
   static StaticMapParams fromYaml(const YAML::Node& root);
+  static StaticMapParams fromYaml(const YAML::Node& root, const config::Source& source);
   /// Throws ConfigError naming the first key whose value is out of range.
   void validate() const;
 };

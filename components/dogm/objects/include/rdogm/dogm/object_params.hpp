@@ -1,5 +1,6 @@
-// Parameters of the object extraction (config/objects.yaml). One struct, one home for every value.
-// SI units: metres, seconds, m/s.
+// Parameters of the object extraction. One home for every value: config/objects.yaml; the defaults
+// below are that file's values (tests/common/config_test.cpp fails when the two differ). SI units:
+// metres, seconds, m/s.
 #pragma once
 
 #include <cstddef>
@@ -20,8 +21,8 @@ struct ObjectCellParams {
   /// A dynamic cell is gathered only when it, or a cell within occupied_radius_m of it
   /// (Chebyshev), was measured occupied within this time (0: off; a grid without
   /// CellGrid::last_occupied_us is not filtered).
-  double max_since_occupied_s = 0.0;
-  double occupied_radius_m = 0.0;
+  double max_since_occupied_s = 0.3;
+  double occupied_radius_m = 1.0;
 };
 
 /// HDBSCAN* over particle positions (rdogm::cluster::HdbscanParams, see evaluation_metrics.md).
@@ -38,27 +39,27 @@ struct ObjectClusterParams {
 
 /// Which clusters become objects.
 struct ObjectFilterParams {
-  int min_cells = 2;           ///< distinct grid cells of the cluster
-  int min_particles = 20;      ///< particles of the cluster
-  double min_speed_mps = 0.3;  ///< weighted mean particle speed of the cluster
-  double max_length_m = 20.0;  ///< longer clusters are dropped (implausible)
+  int min_cells = 2;            ///< distinct grid cells of the cluster
+  int min_particles = 20;       ///< particles of the cluster
+  double min_speed_mps = 0.5;   ///< weighted mean particle speed of the cluster
+  double max_length_m = 100.0;  ///< longer clusters are dropped (implausible)
   double max_velocity_std_mps =
-      1e9;  ///< clusters with a wider particle velocity spread are dropped
+      1000.0;  ///< clusters with a wider particle velocity spread are dropped
   /// Clusters whose velocity spread exceeds this multiple of their speed are dropped: the tested
   /// particles of a moving object agree on its motion; a smear of particles with random
   /// velocities has a speed well below its spread. Spread and speed are those of the particles
   /// the velocity comes from (ObjectVelocityParams); a cluster of newborn particles only is not
   /// judged (their tangential velocities are prior draws). 0 = off.
-  double max_velocity_spread_ratio = 0.0;
-  double min_mass = 0.0;            ///< summed particle weight of the cluster
-  double min_mean_p_dynamic = 0.0;  ///< mean P(dyn) of the cluster's cells
+  double max_velocity_spread_ratio = 1.0;
+  double min_mass = 6.0;            ///< summed particle weight of the cluster
+  double min_mean_p_dynamic = 0.5;  ///< mean P(dyn) of the cluster's cells
 };
 
 /// The object's velocity: weighted mean velocity of the cluster's particles at least
 /// min_particle_age_s old (all particles when none is). A newborn particle's tangential velocity
 /// is a draw from the birth prior, not yet tested by a prediction and a weight update.
 struct ObjectVelocityParams {
-  double min_particle_age_s = 0.0;  ///< 0 = every particle of the cluster
+  double min_particle_age_s = 0.5;  ///< 0 = every particle of the cluster
 };
 
 /// Confidence (score) from particle age and weight, see docs/objects.md:
@@ -66,8 +67,8 @@ struct ObjectVelocityParams {
 struct ObjectScoreParams {
   double age_tau_s = 0.5;  ///< weighted mean particle age at which the age term is 1 − 1/e
   double mass_tau =
-      5.0;  ///< summed particle weight (≈ dynamic cells) at which the mass term is 1 − 1/e
-  double age_share = 0.5;  ///< weight of the age term, in [0, 1]
+      20.0;  ///< summed particle weight (≈ dynamic cells) at which the mass term is 1 − 1/e
+  double age_share = 0.1;  ///< weight of the age term, in [0, 1]
 };
 
 /// Class rule from the track's smoothed extent and speed (first rule that matches wins):
@@ -80,12 +81,12 @@ struct ObjectScoreParams {
 struct ObjectClassParams {
   double large_min_length_m = 14.0;
   double pedestrian_max_speed_mps = 2.5;
-  double pedestrian_max_length_m = 1.2;
+  double pedestrian_max_length_m = 3.0;
   double group_max_speed_mps = 2.5;
   double group_max_length_m = 30.0;
   double two_wheeler_max_length_m = 2.6;
   double two_wheeler_max_width_m = 1.2;
-  double two_wheeler_max_speed_mps = 0.0;  ///< 0: no speed rule (extent only)
+  double two_wheeler_max_speed_mps = 5.0;  ///< 0: no speed rule (extent only)
 };
 
 /// Frame-to-frame association (stable ids, age) and smoothing.
@@ -98,7 +99,7 @@ struct ObjectTrackingParams {
   /// motion_window_s at ≥ max(motion_min_speed_mps, motion_min_ratio · its particle speed).
   /// Clusters of false dynamic cells on static structure claim a speed but do not move.
   /// 0 disables the check.
-  double motion_window_s = 0.5;
+  double motion_window_s = 0.3;
   double motion_min_ratio = 0.5;
   double motion_min_speed_mps = 0.3;
   /// Report tracks younger than motion_window_s (not yet provable).
@@ -106,7 +107,7 @@ struct ObjectTrackingParams {
   /// Doppler proof of a young track: reported before the motion window when in this many frames
   /// its cluster held a cell measured occupied within doppler_window_s by a detection with
   /// |range rate| >= doppler_min_speed_mps (0: off). Static structure has no such range rate.
-  int doppler_proof_frames = 0;
+  int doppler_proof_frames = 12;
   double doppler_min_speed_mps = 1.0;
   double doppler_window_s = 0.1;
 };
@@ -120,8 +121,11 @@ struct ObjectParams {
   ObjectClassParams classes;
   ObjectTrackingParams tracking;
 
-  static ObjectParams fromYamlFile(const std::string& path);
+  /// Reads config/objects.yaml (or another file of its layout); absent keys keep the defaults.
+  /// With `log`, every key read is recorded with the value in effect (tests/common).
+  static ObjectParams fromYamlFile(const std::string& path, config::KeyLog* log = nullptr);
   static ObjectParams fromYaml(const YAML::Node& root);
+  static ObjectParams fromYaml(const YAML::Node& root, const config::Source& source);
   /// Throws ConfigError naming the key of the first bad value.
   void validate() const;
 };

@@ -6,26 +6,11 @@
 
 namespace rdogm::radarscenes {
 
-double wrapAngle(double angle_rad) {
-  const double two_pi = 2.0 * M_PI;
-  double a = std::fmod(angle_rad + M_PI, two_pi);
-  if (a <= 0.0) a += two_pi;
-  return a - M_PI;
-}
-
 void sensorToCar(const SensorMount& mount, double range_m, double azimuth_sc_rad, double& x_cc_m,
                  double& y_cc_m) {
   const double a = azimuth_sc_rad + mount.yaw_rad;
   x_cc_m = mount.x_m + range_m * std::cos(a);
   y_cc_m = mount.y_m + range_m * std::sin(a);
-}
-
-void carToSequence(const EgoState& ego, double x_cc_m, double y_cc_m, double& x_seq_m,
-                   double& y_seq_m) {
-  const double c = std::cos(ego.yaw_rad);
-  const double s = std::sin(ego.yaw_rad);
-  x_seq_m = ego.x_m + c * x_cc_m - s * y_cc_m;
-  y_seq_m = ego.y_m + s * x_cc_m + c * y_cc_m;
 }
 
 void sequenceToCar(const EgoState& ego, double x_seq_m, double y_seq_m, double& x_cc_m,
@@ -85,7 +70,7 @@ EgoState interpolateEgo(const std::vector<OdometrySample>& odometry, std::int64_
   EgoState e;
   e.x_m = a.x_seq_m + f * (b.x_seq_m - a.x_seq_m);
   e.y_m = a.y_seq_m + f * (b.y_seq_m - a.y_seq_m);
-  e.yaw_rad = wrapAngle(a.yaw_seq_rad + f * wrapAngle(b.yaw_seq_rad - a.yaw_seq_rad));
+  e.yaw_rad = rdogm::wrapPi(a.yaw_seq_rad + f * rdogm::wrapPi(b.yaw_seq_rad - a.yaw_seq_rad));
   e.vx_mps = a.vx_mps + f * (b.vx_mps - a.vx_mps);
   e.yaw_rate_rps = a.yaw_rate_rps + f * (b.yaw_rate_rps - a.yaw_rate_rps);
   return e;

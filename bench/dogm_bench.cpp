@@ -1,7 +1,9 @@
-// dogm_bench (issue 9): a full DOGM cycle at the paper's and a large scale, the memory-bandwidth
-// floor, one benchmark per step and a grid / detections / particles sweep. The input is a
-// synthetic urban-ish scene generated deterministically here (walls, poles, moving targets, five
-// radars at staggered times, ego driving and turning); every benchmark is warmed up before timing.
+// dogm_bench: a full DOGM cycle at the paper's and a large scale, the whole pipeline (filter and
+// object extraction, rdogm::dogm::Pipeline, as dogm_node and dogm_eval run it), the
+// memory-bandwidth floor, one benchmark per step and a grid / detections / particles sweep. The
+// input is a synthetic urban-ish scene generated deterministically here (walls, poles, moving
+// targets, five radars at staggered times, ego driving and turning); every benchmark is warmed up
+// before timing.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -11,6 +13,7 @@
 
 #include "bench_scene.hpp"
 #include "rdogm/dogm/dogm_filter.hpp"
+#include "rdogm/dogm/pipeline.hpp"
 
 namespace rdogm::dogm {
 namespace {
@@ -97,6 +100,35 @@ void BM_Cycle_Paper_Threads2(benchmark::State& st) {
 }
 void BM_Cycle_Large_Threads2(benchmark::State& st) {
   runCycle(st, 200.0, kLargeTargets, 1000, 0, true, 2);
+}
+
+// The pipeline of dogm_node and dogm_eval at the paper's scale: five scans, each with the filter
+// update and the object extraction of its state (HDBSCAN* over the particles of dynamic cells).
+void BM_Pipeline_Paper(benchmark::State& st) {
+  Scene scene(kPaperTargets, 1000);
+  Pipeline pipeline(paramsFor(100.0), ObjectParams::fromYamlFile(RDOGM_BENCH_OBJECTS_CONFIG), 7);
+  long next = 0;
+  for (; next < 5L * 40; ++next) pipeline.process(scene.scan(next));
+  RadarScanData cycle[5];
+  double n = 0.0, update_ms = 0.0, extract_ms = 0.0, objects = 0.0;
+  for (auto _ : st) {
+    st.PauseTiming();
+    for (auto& scan : cycle) scan = scene.scan(next++);
+    st.ResumeTiming();
+    for (const auto& scan : cycle) {
+      const ScanOutcome& r = pipeline.process(scan);
+      update_ms += r.update_ms;
+      extract_ms += pipeline.lastExtractMs();
+      objects += static_cast<double>(pipeline.objects().size());
+      benchmark::DoNotOptimize(pipeline.objects().data());
+    }
+    n += 1.0;
+  }
+  n = std::max(n, 1.0);
+  st.counters["particles"] = static_cast<double>(pipeline.filter().numParticles());
+  st.counters["update_ms"] = update_ms / n;
+  st.counters["extract_ms"] = extract_ms / n;
+  st.counters["objects_per_scan"] = objects / (5.0 * n);
 }
 
 // The bandwidth floor: a plain copy of one full per-cell state (four float arrays + three u8
@@ -260,7 +292,7 @@ void BM_Step_Snapshot(benchmark::State& st) {
   }
 }
 
-// ---- scaling (issue 9): grid side (m at 0.2 m), detections per cycle, particles ----
+// ---- scaling: grid side (m at 0.2 m), detections per cycle, particles ----
 // Ten moving targets would feed about 130k particles; the particle cap (particles.max_particles,
 // births beyond it refused) sets the count. Counters: the filter's step times per cycle.
 void BM_Scale(benchmark::State& st) {
@@ -288,6 +320,7 @@ BENCHMARK(BM_Cycle_Paper_Threads2)
     ->Iterations(20)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Pipeline_Paper)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GridStateCopy_Paper)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Step_Prediction)->UseManualTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Step_IsmGroup)->UseManualTime()->Unit(benchmark::kMillisecond);
@@ -300,7 +333,7 @@ BENCHMARK(BM_Step_GridUpdate)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Step_Dynablox)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Step_Resample)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Step_Snapshot)->Unit(benchmark::kMillisecond);
-// {grid side m, detections per cycle, particle cap}: one axis at a time around 500^2 / 1000 / 10k,
+// {grid side m, detections per cycle, particle cap}: one axis at a time from 500^2 / 1000 / 10k,
 // and the largest combination.
 BENCHMARK(BM_Scale)
     ->ArgNames({"grid_m", "dets", "particles"})

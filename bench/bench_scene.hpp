@@ -1,4 +1,4 @@
-// Deterministic synthetic scene of dogm_bench (issue 9), shared with dogm_state_hash: walls along a
+// Deterministic synthetic scene of dogm_bench, shared with dogm_state_hash: walls along a
 // road, building faces, poles, moving targets, five radars at staggered times, ego driving and
 // turning. Same k, same scan.
 #pragma once

@@ -132,7 +132,7 @@ TEST(RadarScenesGolden, CarSequenceTransformsAreInverse) {
   ego.y_m = -226.6;
   ego.yaw_rad = 2.9;
   double xs = 0, ys = 0, xc = 0, yc = 0;
-  rs::carToSequence(ego, 5.35, -2.12, xs, ys);
+  rdogm::vehicleToWorld(ego, 5.35, -2.12, xs, ys);
   rs::sequenceToCar(ego, xs, ys, xc, yc);
   EXPECT_NEAR(xc, 5.35, 1e-9);
   EXPECT_NEAR(yc, -2.12, 1e-9);

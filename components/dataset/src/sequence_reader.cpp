@@ -364,7 +364,7 @@ bool SequenceReader::next(ScanRecord& out) {
         label.y_seq_m = r.y_seq;
       } else {
         ++m.stats.seq_recomputed;
-        carToSequence(out.scan.ego, r.x_cc, r.y_cc, label.x_seq_m, label.y_seq_m);
+        rdogm::vehicleToWorld(out.scan.ego, r.x_cc, r.y_cc, label.x_seq_m, label.y_seq_m);
       }
       out.scan.detections.push_back(d);
       out.labels.push_back(std::move(label));

@@ -64,7 +64,7 @@ std::vector<rs::OdometrySample> testOdometry() {
     s.timestamp_us = 1000000000 + i * 10000;
     s.x_seq_m = -172.0 + 0.1 * i;
     s.y_seq_m = 226.0 - 0.05 * i;
-    s.yaw_seq_rad = rs::wrapAngle(3.0 + 0.02 * i);
+    s.yaw_seq_rad = rdogm::wrapPi(3.0 + 0.02 * i);
     s.vx_mps = 10.0 + 0.01 * i;
     s.yaw_rate_rps = 2.0;
     odo.push_back(s);
@@ -610,7 +610,7 @@ TEST(RadarScenesIo, HugeRowTypeIsRefusedBeforeAnyBufferIsSized) {
   EXPECT_NE(err.find("/radar_data rows of 4194304 bytes"), std::string::npos) << err;
 }
 
-// fuzz_radarscenes_hdf5 crash-e3be221f (kept as tests/bridge/data/fuzz_hdf5_local_heap_crash.h5):
+// fuzz_radarscenes_hdf5 crash-e3be221f (kept as tests/dataset/data/fuzz_hdf5_local_heap_crash.h5):
 // a corrupt local heap crashes libhdf5 1.10.8 itself inside H5Dopen2 (SEGV in H5HL_protect,
 // before any check of ours can run). ReaderOptions::isolate_hdf5 reads the file in a child
 // process first, so the crash becomes a FormatError naming the file and this process goes on.
@@ -618,7 +618,7 @@ TEST(RadarScenesIo, FileThatCrashesLibhdf5IsRefusedAndTheReaderProcessSurvives) 
   TempDir tmp;
   writeDataset(tmp.path());
   const fs::path h5 = tmp.path() / "sequence_1" / "radar_data.h5";
-  fs::copy_file(fs::path(RDOGM_SOURCE_DIR) / "tests/bridge/data/fuzz_hdf5_local_heap_crash.h5", h5,
+  fs::copy_file(fs::path(RDOGM_SOURCE_DIR) / "tests/dataset/data/fuzz_hdf5_local_heap_crash.h5", h5,
                 fs::copy_options::overwrite_existing);
   const std::string err = errorOf([&] { readAll(tmp.path()); });
   EXPECT_NE(err.find("radar_data.h5"), std::string::npos) << err;
@@ -629,13 +629,13 @@ TEST(RadarScenesIo, FileThatCrashesLibhdf5IsRefusedAndTheReaderProcessSurvives) 
   EXPECT_EQ(readAll(ok.path()).size(), 3u);
 }
 
-// fuzz_radarscenes_hdf5 crash-d7fb3fab (tests/bridge/data/fuzz_hdf5_odometry_extent.h5): the
+// fuzz_radarscenes_hdf5 crash-d7fb3fab (tests/dataset/data/fuzz_hdf5_odometry_extent.h5): the
 // /odometry extent says more rows than a std::vector can hold; the row buffer threw
 // std::length_error, not a FormatError, and ended the process.
 TEST(RadarScenesIo, RowCountBeyondWhatTheFileCanHoldIsRefused) {
   TempDir tmp;
   writeDataset(tmp.path());
-  fs::copy_file(fs::path(RDOGM_SOURCE_DIR) / "tests/bridge/data/fuzz_hdf5_odometry_extent.h5",
+  fs::copy_file(fs::path(RDOGM_SOURCE_DIR) / "tests/dataset/data/fuzz_hdf5_odometry_extent.h5",
                 tmp.path() / "sequence_1" / "radar_data.h5", fs::copy_options::overwrite_existing);
   const std::string err = errorOf([&] { readAll(tmp.path()); });
   EXPECT_NE(err.find("radar_data.h5"), std::string::npos) << err;

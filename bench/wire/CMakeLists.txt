@@ -1,4 +1,4 @@
-# dogm_wire_bench (issue 9, "On the wire"): RadarScan -> dogm_node -> DynamicGrid latency over
+# dogm_wire_bench: RadarScan -> dogm_node -> DynamicGrid latency over
 # loopback Fast DDS, with the occupancy and OctoMap views, shared memory vs UDP. A benchmark
 # program, not a timed test; the smoke test below checks delivery and that latencies are reported.
 if(NOT RDOGM_BUILD_BENCH OR NOT TARGET dogm_node)
@@ -6,7 +6,7 @@ if(NOT RDOGM_BUILD_BENCH OR NOT TARGET dogm_node)
 endif()
 
 add_executable(dogm_wire_bench dogm_wire_bench.cpp synthetic_scene.cpp)
-target_link_libraries(dogm_wire_bench PRIVATE rdogm_radarscenes rdogm_convert rdogm_dds rdogm_msgs
+target_link_libraries(dogm_wire_bench PRIVATE rdogm_dataset rdogm_convert rdogm_dds rdogm_msgs
                       nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads)
 target_compile_options(dogm_wire_bench PRIVATE ${RDOGM_WARNINGS})
 target_compile_definitions(dogm_wire_bench PRIVATE RDOGM_CONFIG_DIR="${RDOGM_CONFIG_DIR}"

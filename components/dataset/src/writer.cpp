@@ -271,7 +271,7 @@ std::vector<RadarRow> rowsFromScan(const ScanRecord& record) {
       r.track_id = l.track_id;
       r.label_id = l.label_id;
     } else {
-      carToSequence(record.scan.ego, d.x_m, d.y_m, r.x_seq_m, r.y_seq_m);
+      rdogm::vehicleToWorld(record.scan.ego, d.x_m, d.y_m, r.x_seq_m, r.y_seq_m);
     }
     rows.push_back(std::move(r));
   }

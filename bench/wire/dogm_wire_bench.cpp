@@ -1,4 +1,4 @@
-// dogm_wire_bench (issue 9, "On the wire"): end-to-end latency from a RadarScan written on
+// dogm_wire_bench: end-to-end latency from a RadarScan written on
 // rt/radar/scan to the DynamicGrid of that scan received on rt/dogm/grid, through the real
 // dogm_node process, over loopback Fast DDS. Also the occupancy view (rt/dogm/occupancy) and the
 // OctoMap view (rt/static_map/octomap from static_map_exporter), per transport profile.
@@ -42,6 +42,7 @@
 #include "octomap_msgs/msg/OctomapPubSubTypes.h"
 #include "rdogm/convert/convert.hpp"
 #include "rdogm/dds/endpoint.hpp"
+#include "rdogm/dds/lossless_write.hpp"
 #include "rdogm/dds/shutdown.hpp"
 #include "rdogm/dds/topics.hpp"
 #include "rdogm/radarscenes/dataset.hpp"
@@ -515,6 +516,7 @@ RunResult runOne(const Options& opt, const Transport& tr, const std::string& vie
       bench_cpu0 = selfCpuSeconds();
       stream_start = Clock::now();
       const auto period = std::chrono::duration<double>(opt.rate_hz > 0 ? 1.0 / opt.rate_hz : 0);
+      rdogm::dds::LosslessWriteState scan_writes(rdogm::dds::LosslessPolicy{kName});
       for (std::size_t k = 0; k < scans.size() && !rdogm::dds::shutdownRequested(); ++k) {
         const auto offset =
             opt.rate_hz > 0
@@ -529,8 +531,8 @@ RunResult runOne(const Options& opt, const Transport& tr, const std::string& vie
                    .count()) > 5.0) {
           ++res.late_writes;
         }
-        while (!scan_writer.write(scans[k].msg)) {
-          if (scan_writer.matchedReaders() == 0 || rdogm::dds::shutdownRequested()) break;
+        if (scan_writes.write(scan_writer, scans[k].msg) != rdogm::dds::WriteOutcome::kWritten) {
+          break;
         }
         t_write_done[k] = nowNs();
         ++res.sent;
@@ -856,7 +858,7 @@ int main(int argc, char** argv) {
   Options opt;
   CLI::App app{
       "dogm_wire_bench: end-to-end latency RadarScan -> dogm_node -> DynamicGrid over loopback "
-      "Fast DDS (issue 9), with the occupancy and OctoMap views, per transport. Run it inside "
+      "Fast DDS, with the occupancy and OctoMap views, per transport. Run it inside "
       "scripts/netns.sh.",
       kName};
   app.add_option("--bin-dir", opt.bin_dir,

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "rdogm/common/frames.hpp"
 #include "rdogm/common/types.hpp"
 
 namespace rdogm::radarscenes {
@@ -19,16 +20,12 @@ struct OdometrySample {
   double yaw_rate_rps = 0.0;
 };
 
-/// Wraps an angle to (-pi, pi].
-double wrapAngle(double angle_rad);
-
 /// Sensor → car: x_cc = mx + r·cos(az + yaw), y_cc = my + r·sin(az + yaw).
 void sensorToCar(const SensorMount& mount, double range_m, double azimuth_sc_rad, double& x_cc_m,
                  double& y_cc_m);
 
-/// Car → sequence (inverse of the official sequence → car transform) at the ego pose.
-void carToSequence(const EgoState& ego, double x_cc_m, double y_cc_m, double& x_seq_m,
-                   double& y_seq_m);
+// Car → sequence (the inverse of the official sequence → car transform) at the ego pose is
+// rdogm::vehicleToWorld (rdogm/common/frames.hpp); angles wrap with rdogm::wrapPi.
 
 /// Sequence → car (official): x_cc = c·(X − x) + s·(Y − y), y_cc = −s·(X − x) + c·(Y − y).
 void sequenceToCar(const EgoState& ego, double x_seq_m, double y_seq_m, double& x_cc_m,

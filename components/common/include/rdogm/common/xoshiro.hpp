@@ -1,0 +1,44 @@
+// The project's one random generator: xoshiro256** (Blackman and Vigna) seeded by splitmix64.
+// Identical sequences on every platform and standard library, so the same seed gives the same
+// filter state and byte-identical simulated datasets. The distributions live with their users
+// (rdogm::dogm::Rng, rdogm::sim::Rng).
+#pragma once
+
+#include <cstdint>
+
+namespace rdogm {
+
+class Xoshiro256 {
+ public:
+  explicit Xoshiro256(std::uint64_t seed = 1) { reseed(seed); }
+  void reseed(std::uint64_t seed) {
+    std::uint64_t z = seed;
+    for (auto& s : s_) s = splitmix64(z);
+  }
+  std::uint64_t next() {
+    const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
+    const std::uint64_t t = s_[1] << 17;
+    s_[2] ^= s_[0];
+    s_[3] ^= s_[1];
+    s_[1] ^= s_[2];
+    s_[0] ^= s_[3];
+    s_[2] ^= t;
+    s_[3] = rotl(s_[3], 45);
+    return result;
+  }
+  /// Uniform in [0, 1).
+  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+  static std::uint64_t splitmix64(std::uint64_t& x) {
+    std::uint64_t z = (x += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  }
+
+ private:
+  static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+  std::uint64_t s_[4];
+};
+
+}  // namespace rdogm
