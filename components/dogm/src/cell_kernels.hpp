@@ -94,27 +94,6 @@ inline void massesOf(double f, MeasClass cls, double p_moving, double rcs_n, dou
   for (int k = 0; k < 4; ++k) out[k] = static_cast<float>(m[k]);
 }
 
-/// Eqs. 5-12 for entry k of the measurement grid: its masses m_u..m_d. det_p_moving: P(v_r != 0)
-/// per detection of the scan.
-inline void cellMasses(const StateParams& p, const float* det_p_moving, MeasurementGrid& meas,
-                       std::size_t k, const DetectionSet& dets, const CellGrid& grid) {
-  const int c = meas.cell[k];
-  const int det = meas.det[k];
-  double p_moving = 0.0;
-  double rcs_n = 1.0;  // cells without an associated detection are not weighted
-  if (det >= 0) {
-    p_moving = det_p_moving[det];
-    if (p.rcs_weighting) rcs_n = dets.rcs_norm[det];
-  }
-  float m[4];
-  massesOf(fd(meas.dist_m[k], p.sigma_d_m), meas.cls[k], p_moving, rcs_n, grid.p_static[c],
-           grid.p_dynamic[c], meas.weight[k], p.free_mass_max, m);
-  meas.m_u[k] = m[kU];
-  meas.m_f[k] = m[kF];
-  meas.m_s[k] = m[kS];
-  meas.m_d[k] = m[kD];
-}
-
 /// Conjunctive combination (the public combine() documents it).
 inline State4 combine(const State4& p, const State4& m, double min_p, double conflict_to_unknown) {
   // Conjunctive combination of evidence on single states; U is the whole frame (ignorance).
@@ -147,19 +126,6 @@ inline State4 combine(const State4& p, const State4& m, double min_p, double con
   const double inv = 1.0 / s2;
   for (int k = 0; k < 4; ++k) o[k] *= inv;
   return o;
-}
-
-/// The grid update of the cell of entry k.
-inline void updateCell(const MeasurementGrid& meas, std::size_t k, CellGrid& grid, double min_p,
-                       double conflict_to_unknown) {
-  const int c = meas.cell[k];
-  const State4 prior = {grid.p_unknown[c], grid.p_free[c], grid.p_static[c], grid.p_dynamic[c]};
-  const State4 m = {meas.m_u[k], meas.m_f[k], meas.m_s[k], meas.m_d[k]};
-  const State4 o = combine(prior, m, min_p, conflict_to_unknown);
-  grid.p_unknown[c] = static_cast<float>(o[kU]);
-  grid.p_free[c] = static_cast<float>(o[kF]);
-  grid.p_static[c] = static_cast<float>(o[kS]);
-  grid.p_dynamic[c] = static_cast<float>(o[kD]);
 }
 
 /// Eq. 14 on the static / dynamic entries of one measurement vector (eq. 13).

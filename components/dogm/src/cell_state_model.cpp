@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "cell_kernels.hpp"
-#include "clones.hpp"
 #include "rdogm/dogm/probability.hpp"
+#include "state_block.hpp"
 
 namespace rdogm::dogm {
 
@@ -52,15 +52,17 @@ void CellStateModel::prepare(const DetectionSet& dets, double vr_std_mps) {
   }
 }
 
-// flatten: the kernels inlined into the cell loop.
-RDOGM_CLONES [[gnu::flatten]] void CellStateModel::compute(MeasurementGrid& meas,
-                                                           const DetectionSet& dets,
-                                                           const CellGrid& grid,
-                                                           double vr_std_mps) {
+// The per-cell part runs exactly as in DogmFilter::stateStep: blocks of measured cells through
+// block::gather and block::masses (four cells at a time where the CPU has AVX2).
+void CellStateModel::compute(MeasurementGrid& meas, const DetectionSet& dets, const CellGrid& grid,
+                             double vr_std_mps) {
   prepare(dets, vr_std_mps);
+  block::Scratch s;
   const std::size_t n = meas.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    kernel::cellMasses(p_, det_p_moving_.data(), meas, k, dets, grid);
+  for (std::size_t k0 = 0; k0 < n; k0 += block::kSize) {
+    const int nb = static_cast<int>(std::min<std::size_t>(block::kSize, n - k0));
+    block::gather(p_, meas, k0, nb, det_p_moving_.data(), dets, grid, s);
+    block::masses(p_, meas, k0, nb, s);
   }
 }
 
@@ -68,10 +70,29 @@ State4 combine(const State4& p, const State4& m, double min_p, double conflict_t
   return kernel::combine(p, m, min_p, conflict_to_unknown);
 }
 
-RDOGM_CLONES [[gnu::flatten]] void updateGrid(const MeasurementGrid& meas, CellGrid& grid,
-                                              double min_p, double conflict_to_unknown) {
+// As the grid update of DogmFilter::stateStep: block::combine over blocks of measured cells.
+void updateGrid(const MeasurementGrid& meas, CellGrid& grid, double min_p,
+                double conflict_to_unknown) {
+  block::Scratch s;
   const std::size_t n = meas.size();
-  for (std::size_t k = 0; k < n; ++k) kernel::updateCell(meas, k, grid, min_p, conflict_to_unknown);
+  for (std::size_t k0 = 0; k0 < n; k0 += block::kSize) {
+    const int nb = static_cast<int>(std::min<std::size_t>(block::kSize, n - k0));
+    for (int i = 0; i < nb; ++i) {
+      const std::int32_t c = meas.cell[k0 + static_cast<std::size_t>(i)];
+      s.pu[i] = grid.p_unknown[c];
+      s.pf[i] = grid.p_free[c];
+      s.ps[i] = grid.p_static[c];
+      s.pd[i] = grid.p_dynamic[c];
+    }
+    block::combine(meas, k0, nb, s, min_p, conflict_to_unknown);
+    for (int i = 0; i < nb; ++i) {
+      const std::int32_t c = meas.cell[k0 + static_cast<std::size_t>(i)];
+      grid.p_unknown[c] = s.pu[i];
+      grid.p_free[c] = s.pf[i];
+      grid.p_static[c] = s.ps[i];
+      grid.p_dynamic[c] = s.pd[i];
+    }
+  }
 }
 
 }  // namespace rdogm::dogm

@@ -560,8 +560,6 @@ void DogmFilter::stateStep(std::int64_t t_us, double vr_std_mps, UpdateResult& r
   std::int64_t* last = cells_.last_occupied_us.data();
   float* last_vr = cells_.last_occupied_vr.data();
   const bool correct = p_.correction.enabled, dynablox = p_.dynablox.enabled;
-  const bool rcs = p_.state.rcs_weighting;
-  const double sigma_d = p_.state.sigma_d_m;
   const double min_p = p_.time.min_state_probability;
   const double to_unknown = p_.state.conflict_to_unknown;
   float* pu = cells_.p_unknown.data();
@@ -574,19 +572,8 @@ void DogmFilter::stateStep(std::int64_t t_us, double vr_std_mps, UpdateResult& r
   prev_argmax_dyn_.resize(n);
   for (std::size_t k0 = 0; k0 < n; k0 += block::kSize) {
     const int nb = static_cast<int>(std::min<std::size_t>(block::kSize, n - k0));
-    for (int i = 0; i < nb; ++i) {  // inputs of eqs. 5-12, the prior state
-      const std::size_t k = k0 + static_cast<std::size_t>(i);
-      const std::int32_t c = meas_.cell[k];
-      const int det = meas_.det[k];
-      s.f[i] = kernel::fd(meas_.dist_m[k], sigma_d);  // eqs. 5-6
-      s.pm[i] = det >= 0 ? det_p_moving[det] : 0.0;
-      s.r[i] = det >= 0 && rcs ? dets_.rcs_norm[static_cast<std::size_t>(det)] : 1.0;
-      s.pu[i] = pu[c];
-      s.pf[i] = pf[c];
-      s.ps[i] = ps[c];
-      s.pd[i] = pd[c];
-    }
-    block::masses(p_.state, meas_, k0, nb, s);  // eqs. 7-12
+    block::gather(p_.state, meas_, k0, nb, det_p_moving, dets_, cells_, s);  // eqs. 5-6, prior
+    block::masses(p_.state, meas_, k0, nb, s);                               // eqs. 7-12
     for (int i = 0; i < nb; ++i) {
       const std::size_t k = k0 + static_cast<std::size_t>(i);
       const std::int32_t c = meas_.cell[k];

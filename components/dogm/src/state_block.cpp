@@ -12,6 +12,26 @@
 
 namespace rdogm::dogm::block {
 
+void gather(const StateParams& p, const MeasurementGrid& meas, std::size_t k0, int n,
+            const float* det_p_moving, const DetectionSet& dets, const CellGrid& grid, Scratch& s) {
+  const float* pu = grid.p_unknown.data();
+  const float* pf = grid.p_free.data();
+  const float* ps = grid.p_static.data();
+  const float* pd = grid.p_dynamic.data();
+  for (int i = 0; i < n; ++i) {
+    const std::size_t k = k0 + static_cast<std::size_t>(i);
+    const std::int32_t c = meas.cell[k];
+    const int det = meas.det[k];
+    s.f[i] = kernel::fd(meas.dist_m[k], p.sigma_d_m);  // eqs. 5-6
+    s.pm[i] = det >= 0 ? det_p_moving[det] : 0.0;
+    s.r[i] = det >= 0 && p.rcs_weighting ? dets.rcs_norm[static_cast<std::size_t>(det)] : 1.0;
+    s.pu[i] = pu[c];
+    s.pf[i] = pf[c];
+    s.ps[i] = ps[c];
+    s.pd[i] = pd[c];
+  }
+}
+
 namespace {
 
 void massesScalar(const StateParams& p, MeasurementGrid& meas, std::size_t k0, int from, int n,

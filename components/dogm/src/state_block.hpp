@@ -7,6 +7,8 @@
 
 #include <cstddef>
 
+#include "rdogm/dogm/cell_grid.hpp"
+#include "rdogm/dogm/detections.hpp"
 #include "rdogm/dogm/measurement_grid.hpp"
 #include "rdogm/dogm/params.hpp"
 
@@ -23,6 +25,11 @@ struct Scratch {
   alignas(32) float pu[kSize], pf[kSize], ps[kSize], pd[kSize];
 };
 
+/// The inputs of entries [k0, k0 + n) of the measurement grid: f_d (eqs. 5-6), P(v_r != 0) of the
+/// cell's detection (det_p_moving, per detection), its normalised RCS (eq. 11, 1 without
+/// weighting) and the cell's prior state from `grid`.
+void gather(const StateParams& p, const MeasurementGrid& meas, std::size_t k0, int n,
+            const float* det_p_moving, const DetectionSet& dets, const CellGrid& grid, Scratch& s);
 /// Eqs. 7-12 and the free-evidence bound: meas.m_u..m_d of entries [k0, k0 + n), n <= kSize.
 void masses(const StateParams& p, MeasurementGrid& meas, std::size_t k0, int n, const Scratch& s);
 /// The grid update (combine) of entries [k0, k0 + n): prior s.pu..pd, measurement meas.m_*;

@@ -51,7 +51,8 @@ class CellStateModel {
   ///         detection is occupancy behind its front face, split by the range rate).
   State4 cellVector(MeasClass cls, double d_m, double p_moving, const State4& prior) const;
 
-  /// Eqs. 5-12 for every cell of the measurement grid (masses written into meas.m_*).
+  /// Eqs. 5-12 for every cell of the measurement grid (masses written into meas.m_*), by the
+  /// code DogmFilter::stateStep runs (block::gather and block::masses over blocks of cells).
   void compute(MeasurementGrid& meas, const DetectionSet& dets, const CellGrid& grid,
                double vr_std_mps);
   /// The per-scan part of compute(): P(v_r != 0) of every detection (detPMoving()). DogmFilter
@@ -73,7 +74,8 @@ class CellStateModel {
 State4 combine(const State4& prior, const State4& meas, double min_p,
                double conflict_to_unknown = 1.0);
 
-/// Applies combine() to every cell of the measurement grid.
+/// Applies combine() to every cell of the measurement grid, by the code DogmFilter::stateStep
+/// runs (block::combine over blocks of cells).
 void updateGrid(const MeasurementGrid& meas, CellGrid& grid, double min_p,
                 double conflict_to_unknown = 1.0);
 

@@ -24,7 +24,8 @@ class StateCorrection {
   /// Eq. 14 on the static / dynamic entries of one measurement vector (eq. 13).
   static void correct(double s_l, double d_l, double p_moving, double p_still, double& m_static,
                       double& m_dyn);
-  /// Applies eq. 14 to every measured cell that holds particles. Returns the cells changed.
+  /// Applies eq. 14 to every measured cell that holds particles (per cell the correction
+  /// DogmFilter::stateStep runs, kernel::correctCell). Returns the cells changed.
   std::size_t apply(MeasurementGrid& meas, const ParticleSet& particles) const;
 
  private:
@@ -39,7 +40,8 @@ class FalseStaticDetector {
   /// One observed cycle of cell c after the grid update. Returns true when the cell's static
   /// probability was turned into dynamic probability.
   bool observe(CellGrid& grid, int c) const;
-  /// observe() for every cell of the measurement grid; returns the number of converted cells and
+  /// observe() (which DogmFilter::stateStep calls per observed cell) for every cell of the
+  /// measurement grid; returns the number of converted cells and
   /// appends them to `converted` when given.
   std::size_t apply(const MeasurementGrid& meas, CellGrid& grid,
                     std::vector<std::int32_t>* converted = nullptr) const;
