@@ -36,6 +36,15 @@ if(RDOGM_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# ccache (scripts/bootstrap.sh installs it) makes a repeated build of unchanged sources on one
+# machine a cache lookup; off with -DRDOGM_CCACHE=OFF.
+option(RDOGM_CCACHE "Compile through ccache when it is installed" ON)
+find_program(RDOGM_CCACHE_PROGRAM ccache)
+if(RDOGM_CCACHE AND RDOGM_CCACHE_PROGRAM)
+  set(CMAKE_C_COMPILER_LAUNCHER ${RDOGM_CCACHE_PROGRAM})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${RDOGM_CCACHE_PROGRAM})
+endif()
+
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)

@@ -4,7 +4,7 @@
 set -euo pipefail
 
 PACKAGES=(
-  build-essential cmake pkg-config git
+  build-essential cmake pkg-config git ccache
   libfastrtps-dev libfastcdr-dev fastddsgen default-jre-headless
   libeigen3-dev
   liboctomap-dev octomap-tools

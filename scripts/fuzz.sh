@@ -3,7 +3,8 @@
 # "Fuzzing"). The build must exist: CC=clang CXX=clang++ cmake -S . -B build-fuzz -DRDOGM_FUZZ=ON
 # -DRDOGM_BUILD_TESTS=OFF -DRDOGM_BUILD_BENCH=OFF && cmake --build build-fuzz --target fuzz.
 # Usage: scripts/fuzz.sh [BUILD_DIR] [SECONDS_PER_TARGET] [TARGET...]
-#   defaults: build-fuzz, $RDOGM_FUZZ_SECONDS or 60, every target.
+#   defaults: build-fuzz, $RDOGM_FUZZ_SECONDS or 60, every target; $RDOGM_FUZZ_JOBS (2) targets run
+#   at the same time.
 # New inputs go to BUILD_DIR/fuzz-corpus/<target> (the seeds in tests/fuzz/corpus are only read),
 # a crashing input to BUILD_DIR/fuzz-artifacts/<target>/crash-*. Exit 1 when any target crashed,
 # leaked, hung (> 10 s on one input) or ran out of memory.
@@ -19,14 +20,13 @@ fi
 case "$build" in /*) ;; *) build="$root/$build" ;; esac
 export LSAN_OPTIONS="suppressions=$root/tests/sanitizers/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 export UBSAN_OPTIONS="print_stacktrace=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
-failed=()
-for t in "${targets[@]}"; do
-  exe="$build/fuzz/fuzz_$t"
-  [ -x "$exe" ] || { echo "fuzz.sh: $exe not built" >&2; exit 2; }
-  corpus="$build/fuzz-corpus/$t"
-  artifacts="$build/fuzz-artifacts/$t"
+jobs="${RDOGM_FUZZ_JOBS:-2}"
+# One target: returns non-zero on a finding; its summary line goes to BUILD_DIR/fuzz-artifacts/<t>/.
+run_target() {
+  local t="$1" exe="$build/fuzz/fuzz_$1" corpus="$build/fuzz-corpus/$1"
+  local artifacts="$build/fuzz-artifacts/$1" start runs cov
   mkdir -p "$corpus" "$artifacts"
-  log="$artifacts/run.log"
+  local log="$artifacts/run.log"
   start=$(date +%s)
   # A fixed seed (RDOGM_FUZZ_SEED, 1): every run explores the same mutation sequence from the
   # seeds, so what one machine passed the next repeats (a faster one gets further).
@@ -38,8 +38,25 @@ for t in "${targets[@]}"; do
   else
     echo "fuzz_$t: FAILED (log $log)" >&2
     grep -E 'ERROR|SUMMARY|finding|runtime error|Test unit written' "$log" | head -8 >&2 || true
-    failed+=("$t")
+    return 1
   fi
+}
+for t in "${targets[@]}"; do
+  [ -x "$build/fuzz/fuzz_$t" ] || { echo "fuzz.sh: $build/fuzz/fuzz_$t not built" >&2; exit 2; }
+done
+# RDOGM_FUZZ_JOBS targets at a time (2: one per core of this machine; each target is one process
+# with one thread, so each still gets its full SECONDS of one core).
+for t in "${targets[@]}"; do
+  while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do wait -n || true; done
+  mkdir -p "$build/fuzz-artifacts/$t"
+  rm -f "$build/fuzz-artifacts/$t/status"
+  status="$build/fuzz-artifacts/$t/status"
+  (if run_target "$t"; then echo ok >"$status"; else echo failed >"$status"; fi) &
+done
+wait
+failed=()
+for t in "${targets[@]}"; do
+  [ "$(cat "$build/fuzz-artifacts/$t/status" 2>/dev/null)" = ok ] || failed+=("$t")
 done
 if [ ${#failed[@]} -gt 0 ]; then
   echo "fuzz.sh: findings in ${failed[*]}" >&2
