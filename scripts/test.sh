@@ -21,6 +21,10 @@ asan_dir="${RDOGM_ASAN_BUILD_DIR:-build-asan}"
 fuzz_dir="${RDOGM_FUZZ_BUILD_DIR:-build-fuzz}"
 jobs="${RDOGM_JOBS:-2}"
 
+# ccache (when installed): paths below the checkout are hashed relative to it, so a second clone
+# on this machine hits the cache too.
+export CCACHE_BASEDIR="$root" CCACHE_NOHASHDIR=1
+
 t_start=$(date +%s)
 t_step=$t_start
 elapsed() {  # "<step> took N s" since the previous call
