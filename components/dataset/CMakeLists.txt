@@ -8,7 +8,7 @@ add_library(rdogm_dataset
   src/writer.cpp
   src/objects_gt.cpp)
 target_include_directories(rdogm_dataset PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(rdogm_dataset PUBLIC rdogm_common PRIVATE nlohmann_json::nlohmann_json yaml-cpp)
+target_link_libraries(rdogm_dataset PUBLIC rdogm_common PRIVATE rdogm_config nlohmann_json::nlohmann_json yaml-cpp)
 if(TARGET hdf5::hdf5)
   target_link_libraries(rdogm_dataset PRIVATE hdf5::hdf5)
 else()

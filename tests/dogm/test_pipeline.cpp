@@ -4,7 +4,7 @@
 // 2. after a filter reset (a forward time jump above time.max_gap_s) the objects are those of a
 //    pipeline started at the jump: the tracks (and their ids) start again with the filter;
 // 3. a skipped scan (time backwards) changes neither the filter nor the objects.
-// Scans: a simulated crossing car (dogm_sim core, shipped configs), with a 5 s jump at about 6 s.
+// Scans: a simulated crossing car (dogm_sim core, shipped configs), with a 5 s jump at about 5 s.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -32,7 +32,8 @@ namespace {
 
 constexpr std::int64_t kJumpUs = 5'000'000;  // above the shipped time.max_gap_s (1 s)
 
-/// The scans of a 10 s simulated crossing car, those from about 6 s on shifted by kJumpUs.
+/// The scans of an 8 s simulated crossing car (the four RadarScenes radars), those from about 5 s
+/// on shifted by kJumpUs.
 const std::vector<RadarScanData>& scansWithJump(std::size_t& jump_index) {
   static std::vector<RadarScanData> scans;
   static std::size_t jump = 0;
@@ -41,9 +42,9 @@ const std::vector<RadarScanData>& scansWithJump(std::size_t& jump_index) {
     const fs::path dir =
         fs::temp_directory_path() / ("rdogm_pipeline_test_" + std::to_string(::getpid()));
     rdogm::sim::SimOptions o;
-    o.sensor_set = "paper";
+    o.sensor_set = "radarscenes";
     o.seed = 3;
-    o.duration_s = 10.0;
+    o.duration_s = 8.0;
     rdogm::sim::simulateDataset(rdogm::sim::loadScenarioConfig(cfg + "/crossing_vehicle.yaml"),
                                 rdogm::sim::loadSensorsConfig(cfg + "/sensors.yaml"), o,
                                 dir.string());
@@ -52,7 +53,7 @@ const std::vector<RadarScanData>& scansWithJump(std::size_t& jump_index) {
     rdogm::radarscenes::ScanRecord rec;
     while (reader.next(rec)) scans.push_back(rec.scan);
     fs::remove_all(dir);
-    jump = scans.size() * 6 / 10;  // at about 6 s: the car is tracked from about 3.3 s
+    jump = scans.size() * 5 / 8;  // at about 5 s: the car is tracked from about 3 s
     for (std::size_t k = jump; k < scans.size(); ++k) scans[k].timestamp_us += kJumpUs;
   }
   jump_index = jump;
@@ -65,6 +66,14 @@ DogmParams shippedParams() {
 ObjectParams shippedObjectParams() {
   return ObjectParams::fromYamlFile(std::string(RDOGM_CONFIG_DIR) + "/objects.yaml");
 }
+
+/// The objects of Pipeline::process for every scan of scansWithJump (what dogm_eval scores),
+/// computed once for the tests below.
+struct InlineRun {
+  std::vector<std::vector<ObjectState>> objects;
+  std::vector<char> extract, tracks_reset;
+};
+const InlineRun& inlineRun();
 
 void expectSameObjects(const std::vector<ObjectState>& a, const std::vector<ObjectState>& b,
                        std::size_t scan) {
@@ -81,10 +90,26 @@ void expectSameObjects(const std::vector<ObjectState>& a, const std::vector<Obje
   }
 }
 
+const InlineRun& inlineRun() {
+  static InlineRun run;
+  if (run.objects.empty()) {
+    std::size_t jump = 0;
+    const auto& scans = scansWithJump(jump);
+    Pipeline road(shippedParams(), shippedObjectParams(), 7);
+    for (const auto& scan : scans) {
+      const auto& outcome = road.process(scan);
+      run.objects.push_back(road.objects());
+      run.extract.push_back(outcome.extract);
+      run.tracks_reset.push_back(outcome.tracks_reset);
+    }
+  }
+  return run;
+}
+
 TEST(Pipeline, ExtractionOnAWorkerThreadGivesTheObjectsOfProcessAcrossAReset) {
   std::size_t jump = 0;
   const auto& scans = scansWithJump(jump);
-  Pipeline inline_road(shippedParams(), shippedObjectParams(), 7);
+  const InlineRun& inline_road = inlineRun();
   Pipeline split_road(shippedParams(), shippedObjectParams(), 7);
 
   // The node's way: gather on this thread, finish on the worker, results collected per scan.
@@ -111,13 +136,12 @@ TEST(Pipeline, ExtractionOnAWorkerThreadGivesTheObjectsOfProcessAcrossAReset) {
 
   std::size_t with_objects = 0, resets = 0;
   for (std::size_t k = 0; k < scans.size(); ++k) {
-    const auto& outcome = inline_road.process(scans[k]);
-    ASSERT_TRUE(outcome.extract) << "scan " << k;
+    ASSERT_TRUE(inline_road.extract[k]) << "scan " << k;
     ASSERT_TRUE(split_done[k]) << "scan " << k;
-    if (outcome.tracks_reset) ++resets;
-    EXPECT_EQ(outcome.tracks_reset, k == jump) << "scan " << k;
-    expectSameObjects(inline_road.objects(), split_objects[k], k);
-    if (!inline_road.objects().empty()) ++with_objects;
+    if (inline_road.tracks_reset[k]) ++resets;
+    EXPECT_EQ(static_cast<bool>(inline_road.tracks_reset[k]), k == jump) << "scan " << k;
+    expectSameObjects(inline_road.objects[k], split_objects[k], k);
+    if (!inline_road.objects[k].empty()) ++with_objects;
   }
   EXPECT_EQ(resets, 1u);
   // The comparison means something only if the car was found on both sides of the jump.
@@ -127,20 +151,19 @@ TEST(Pipeline, ExtractionOnAWorkerThreadGivesTheObjectsOfProcessAcrossAReset) {
 TEST(Pipeline, AfterAResetThePipelineGivesTheObjectsOfAFreshOne) {
   std::size_t jump = 0;
   const auto& scans = scansWithJump(jump);
-  Pipeline road(shippedParams(), shippedObjectParams(), 7);
+  const InlineRun& road = inlineRun();
   Pipeline fresh(shippedParams(), shippedObjectParams(), 7);
   std::size_t reported_before = 0, reported_after = 0;
   for (std::size_t k = 0; k < scans.size(); ++k) {
-    road.process(scans[k]);
     if (k < jump) {
-      reported_before += road.objects().size();
+      reported_before += road.objects[k].size();
       continue;
     }
     // The filter reset gives back the state after construction (same seed) and the tracks start
     // again (ids from 1): from the jump on, the objects are those of a pipeline started there.
     fresh.process(scans[k]);
-    reported_after += road.objects().size();
-    expectSameObjects(road.objects(), fresh.objects(), k);
+    reported_after += road.objects[k].size();
+    expectSameObjects(road.objects[k], fresh.objects(), k);
   }
   EXPECT_GT(reported_before, 0u) << "no object before the jump";
   EXPECT_GT(reported_after, 0u) << "no object after the jump";

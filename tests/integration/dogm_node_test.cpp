@@ -210,12 +210,12 @@ TEST_F(DogmNode, ObjectsOverDdsAreThoseOfTheInProcessPipelineAcrossAReset) {
   const std::string bin = RDOGM_BIN_DIR;
   const fs::path ds = dir_ / "ds";
   ASSERT_EQ(std::system((bin +
-                         "/dogm_sim --scenario crossing_vehicle --sensors paper --duration 10 "
+                         "/dogm_sim --scenario crossing_vehicle --sensors radarscenes --duration 8 "
                          "--seed 3 --out " +
                          ds.string() + " 2>/dev/null")
                             .c_str()),
             0);
-  // The scans as the node receives them (through the message), those from about 6 s on 5 s later.
+  // The scans as the node receives them (through the message), those from about 5 s on 5 s later.
   std::vector<rdogm::RadarScanData> scans;
   {
     const auto dataset = rdogm::radarscenes::Dataset::open(ds.string());
@@ -228,7 +228,7 @@ TEST_F(DogmNode, ObjectsOverDdsAreThoseOfTheInProcessPipelineAcrossAReset) {
       ASSERT_EQ(rdogm::convert::fromMsg(m, scans.back()), "");
     }
   }
-  const std::size_t jump = scans.size() * 6 / 10;
+  const std::size_t jump = scans.size() * 5 / 8;
   for (std::size_t k = jump; k < scans.size(); ++k) scans[k].timestamp_us += 5000000;
 
   // dogm_eval's road, in process, shipped configs and the node's default seed (1).
@@ -296,7 +296,7 @@ TEST_F(DogmNode, ObjectsOverDdsAreThoseOfTheInProcessPipelineAcrossAReset) {
   const std::string log = rdogm::test::readFile(dir_ / "node.log");
   EXPECT_NE(log.find("filter reset"), std::string::npos) << log;
   // The comparison means something only if the car was reported on both sides of the jump.
-  EXPECT_GT(reported, 100u);
+  EXPECT_GT(reported, 60u);
   EXPECT_GT(reported_after_jump, 20u);
 }
 

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "rdogm/common/config.hpp"
 #include "rdogm/common/frames.hpp"
 #include "rdogm/radarscenes/geometry.hpp"
 
@@ -29,41 +30,42 @@ Ros2Sensor radarScenesSensor(int id, double x_m, double y_m, double yaw_rad) {
   return s;
 }
 
-/// Reads `key` (SI) or `<stem>_deg` for an angle given as `<stem>_rad`.
-bool readAngle(const YAML::Node& n, const std::string& stem, double& out_rad) {
-  if (n[stem + "_rad"]) {
-    out_rad = n[stem + "_rad"].as<double>();
-    return true;
+/// `<stem>_rad`, or `<stem>_deg` converted; unchanged when neither is there.
+void readAngle(config::Section& n, const std::string& stem, double& out_rad) {
+  double v = 0.0;
+  if (n.get(stem + "_rad", v)) {
+    out_rad = v;
+  } else if (n.get(stem + "_deg", v)) {
+    out_rad = v * kDegToRad;
   }
-  if (n[stem + "_deg"]) {
-    out_rad = n[stem + "_deg"].as<double>() * kDegToRad;
-    return true;
-  }
-  return false;
 }
 
-RangeRateKind readRangeRate(const YAML::Node& n, const std::string& where) {
-  const std::string v = n.as<std::string>();
-  if (v == "raw") return RangeRateKind::kRaw;
-  if (v == "compensated") return RangeRateKind::kCompensated;
-  throw std::runtime_error(where + ": range_rate must be 'raw' or 'compensated', not '" + v + "'");
+void readRangeRate(config::Section& n, RangeRateKind& kind) {
+  std::string v = kind == RangeRateKind::kRaw ? "raw" : "compensated";
+  n.get("range_rate", v);
+  if (v == "raw") {
+    kind = RangeRateKind::kRaw;
+  } else if (v == "compensated") {
+    kind = RangeRateKind::kCompensated;
+  } else {
+    n.fail("range_rate", "must be 'raw' or 'compensated', not '" + v + "'");
+  }
 }
 
-void readSensor(const YAML::Node& n, const std::string& where, RangeRateKind default_kind,
-                Ros2Sensor& s) {
-  if (!n.IsMap()) throw std::runtime_error(where + " is not a map");
+void readSensor(config::Section n, RangeRateKind default_kind, Ros2Sensor& s) {
   s.range_rate = default_kind;
-  if (n["id"]) s.mount.id = n["id"].as<int>();
-  if (n["x_m"]) s.mount.x_m = n["x_m"].as<double>();
-  if (n["y_m"]) s.mount.y_m = n["y_m"].as<double>();
+  n.get("id", s.mount.id);
+  n.get("x_m", s.mount.x_m);
+  n.get("y_m", s.mount.y_m);
   readAngle(n, "yaw", s.mount.yaw_rad);
   readAngle(n, "fov_half", s.mount.fov_half_rad);
   readAngle(n, "azimuth_std", s.mount.azimuth_std_rad);
-  if (n["min_range_m"]) s.mount.min_range_m = n["min_range_m"].as<double>();
-  if (n["max_range_m"]) s.mount.max_range_m = n["max_range_m"].as<double>();
-  if (n["range_std_m"]) s.mount.range_std_m = n["range_std_m"].as<double>();
-  if (n["range_rate_std_mps"]) s.mount.range_rate_std_mps = n["range_rate_std_mps"].as<double>();
-  if (n["range_rate"]) s.range_rate = readRangeRate(n["range_rate"], where);
+  n.get("min_range_m", s.mount.min_range_m);
+  n.get("max_range_m", s.mount.max_range_m);
+  n.get("range_std_m", s.mount.range_std_m);
+  n.get("range_rate_std_mps", s.mount.range_rate_std_mps);
+  readRangeRate(n, s.range_rate);
+  n.finish();
 }
 
 }  // namespace
@@ -83,42 +85,37 @@ Ros2InputConfig Ros2InputConfig::defaults() {
 }
 
 Ros2InputConfig Ros2InputConfig::fromYamlFile(const std::string& path) {
+  constexpr const char* kConfig = "sensors config";
   Ros2InputConfig c = defaults();
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const std::exception& e) {
-    throw std::runtime_error(path + ": cannot read (" + e.what() + ")");
+  const YAML::Node root = config::loadFile(kConfig, path);
+  const config::Source source{kConfig, path, nullptr};
+  config::Section r(root, source);
+  RangeRateKind kind = RangeRateKind::kRaw;
+  readRangeRate(r, kind);
+  r.get("max_scan_age_s", c.max_scan_age_s);
+  r.get("odometry_wait_s", c.odometry_wait_s);
+  r.get("max_extrapolation_s", c.max_extrapolation_s);
+  r.get("odometry_history_s", c.odometry_history_s);
+  r.get("max_pending_scans", c.max_pending_scans);
+  c.base_link.range_rate = kind;
+  if (r.has("base_link")) readSensor(r.sub("base_link"), kind, c.base_link);
+  for (auto& [name, s] : c.sensors) s.range_rate = kind;
+  if (r.has("sensors")) {
+    config::Section sensors = r.sub("sensors");
+    c.sensors.clear();
+    for (const std::string& frame : sensors.keys()) {
+      Ros2Sensor s;
+      readSensor(sensors.sub(frame), kind, s);
+      c.sensors[frame] = s;
+    }
   }
+  r.finish();
   try {
-    RangeRateKind kind = RangeRateKind::kRaw;
-    if (root["range_rate"]) kind = readRangeRate(root["range_rate"], path);
-    if (root["max_scan_age_s"]) c.max_scan_age_s = root["max_scan_age_s"].as<double>();
-    if (root["odometry_wait_s"]) c.odometry_wait_s = root["odometry_wait_s"].as<double>();
-    if (root["max_extrapolation_s"]) {
-      c.max_extrapolation_s = root["max_extrapolation_s"].as<double>();
-    }
-    if (root["odometry_history_s"]) c.odometry_history_s = root["odometry_history_s"].as<double>();
-    if (root["max_pending_scans"]) {
-      c.max_pending_scans = root["max_pending_scans"].as<std::size_t>();
-    }
-    c.base_link.range_rate = kind;
-    if (root["base_link"]) readSensor(root["base_link"], path + ": base_link", kind, c.base_link);
-    for (auto& [name, s] : c.sensors) s.range_rate = kind;
-    if (root["sensors"]) {
-      if (!root["sensors"].IsMap()) throw std::runtime_error(path + ": 'sensors' is not a map");
-      c.sensors.clear();
-      for (const auto& kv : root["sensors"]) {
-        const std::string frame = kv.first.as<std::string>();
-        Ros2Sensor s;
-        readSensor(kv.second, path + ": sensors." + frame, kind, s);
-        c.sensors[frame] = s;
-      }
-    }
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(path + ": " + e.what());
+    c.validate();
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what(), prefix = std::string(kConfig) + ": ";
+    throw ConfigError(kConfig, path, "", m.rfind(prefix, 0) == 0 ? m.substr(prefix.size()) : m);
   }
-  c.validate();
   return c;
 }
 

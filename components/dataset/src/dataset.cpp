@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "json_util.hpp"
+#include "rdogm/common/config.hpp"
 #include "rdogm/radarscenes/format_error.hpp"
 
 namespace rdogm::radarscenes {
@@ -88,39 +89,31 @@ std::vector<SensorMount> readSensorsJson(const std::string& path, const SensorMo
 }
 
 ReaderOptions ReaderOptions::fromYaml(const std::string& path) {
+  constexpr const char* kConfig = "reader config";
   ReaderOptions o;
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw FormatError(path, std::string("cannot read YAML (") + e.what() + ")");
-  }
-  const auto get = [&](const YAML::Node& node, const char* key, auto& out) {
-    if (!node[key]) return;
-    try {
-      out = node[key].as<std::remove_reference_t<decltype(out)>>();
-    } catch (const YAML::Exception&) {
-      throw FormatError(path, std::string("key '") + key + "' has a bad value");
-    }
-  };
-  const YAML::Node cov = root["coverage_defaults"];
-  if (cov) {
+  const YAML::Node root = config::loadFile(kConfig, path);
+  const config::Source source{kConfig, path, nullptr};
+  config::Section r(root, source);
+  {
+    config::Section cov = r.sub("coverage_defaults");
     double fov_deg = o.coverage_defaults.fov_half_rad / kDegToRad;
     double az_std_deg = o.coverage_defaults.azimuth_std_rad / kDegToRad;
-    get(cov, "fov_half_deg", fov_deg);
-    get(cov, "azimuth_std_deg", az_std_deg);
+    cov.get("fov_half_deg", fov_deg);
+    cov.get("azimuth_std_deg", az_std_deg);
     o.coverage_defaults.fov_half_rad = fov_deg * kDegToRad;
     o.coverage_defaults.azimuth_std_rad = az_std_deg * kDegToRad;
-    get(cov, "min_range_m", o.coverage_defaults.min_range_m);
-    get(cov, "max_range_m", o.coverage_defaults.max_range_m);
-    get(cov, "range_std_m", o.coverage_defaults.range_std_m);
-    get(cov, "range_rate_std_mps", o.coverage_defaults.range_rate_std_mps);
+    cov.get("min_range_m", o.coverage_defaults.min_range_m);
+    cov.get("max_range_m", o.coverage_defaults.max_range_m);
+    cov.get("range_std_m", o.coverage_defaults.range_std_m);
+    cov.get("range_rate_std_mps", o.coverage_defaults.range_rate_std_mps);
+    cov.finish();
   }
-  get(root, "decimate", o.decimate);
-  get(root, "recompute_vr_compensated", o.recompute_vr_compensated);
-  get(root, "vr_compensated_tolerance_mps", o.vr_compensated_tolerance_mps);
-  get(root, "isolate_hdf5", o.isolate_hdf5);
-  if (o.decimate < 1) throw FormatError(path, "key 'decimate' must be >= 1");
+  r.get("decimate", o.decimate);
+  r.get("recompute_vr_compensated", o.recompute_vr_compensated);
+  r.get("vr_compensated_tolerance_mps", o.vr_compensated_tolerance_mps);
+  r.get("isolate_hdf5", o.isolate_hdf5);
+  if (o.decimate < 1) r.fail("decimate", "must be >= 1");
+  r.finish();
   return o;
 }
 
