@@ -41,15 +41,18 @@ else
   bash scripts/bootstrap.sh || { echo "test.sh: packages are missing; run scripts/bootstrap.sh as root" >&2; exit 1; }
 fi
 
+elapsed "bootstrap"
+
 echo "== configure ($build_dir)"
 cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DRDOGM_SKIP_DIRS= >/dev/null
 
 echo "== build (-j$jobs)"
 cmake --build "$build_dir" -j"$jobs"
+elapsed "release build"
 
 echo "== test (loopback-only network namespace)"
 (cd "$build_dir" && bash "$root/scripts/netns.sh" ctest --output-on-failure -j"$jobs" --timeout 900)
-elapsed "release build and test"
+elapsed "release test"
 
 if [ "${RDOGM_SKIP_SANITIZE:-0}" != 1 ]; then
   # Every test, ASan + UBSan (RDOGM_SANITIZE), no benchmark. Reports abort the test (no recovery);

@@ -119,6 +119,43 @@ class DogmNode : public ::testing::Test {
     node_pid_ = -1;
     return rc;
   }
+  /// Sends empty scans at t_us, t_us + 1 ms, ... until `answered(t_us)` (waiting a while for a
+  /// sample of the node stamped t_us or later) sees the node's answer. Each side of a DDS match
+  /// sees it on its own: a sample the node writes before its writer has matched the test's reader
+  /// never reaches that reader (volatile). After the handshake every later sample does. Returns
+  /// the number of scans sent (the node uses each).
+  template <class Answered>
+  int handshake(rdogm::dds::Writer<rdogm_msgs::msg::RadarScanPubSubType>& writer, std::int64_t t_us,
+                Answered answered) {
+    rdogm::RadarScanData s = oneTargetScan();
+    s.detections.clear();
+    rdogm_msgs::msg::RadarScan msg;
+    for (int k = 0; k < 100; ++k) {
+      s.timestamp_us = t_us + 1000 * k;
+      rdogm::convert::toMsg(s, msg);
+      for (int tries = 0; !writer.write(msg); ++tries) {
+        if (tries > 20) {
+          ADD_FAILURE() << "handshake scan not written";
+          return k;
+        }
+      }
+      if (answered(t_us)) return k + 1;
+    }
+    ADD_FAILURE() << "the node never answered the handshake";
+    return 100;
+  }
+  /// handshake() on a grid reader: the first grid stamped t_us or later.
+  int gridHandshake(rdogm::dds::Writer<rdogm_msgs::msg::RadarScanPubSubType>& writer,
+                    rdogm::dds::Reader<rdogm_msgs::msg::DynamicGridPubSubType>& grids,
+                    std::int64_t t_us) {
+    rdogm_msgs::msg::DynamicGrid m;
+    return handshake(writer, t_us, [&](std::int64_t t0) {
+      while (grids.takeWait(m, std::chrono::milliseconds(500))) {
+        if (rdogm::convert::fromRosTime(m.header().stamp()) >= t0) return true;
+      }
+      return false;
+    });
+  }
   fs::path dir_;
   pid_t node_pid_ = -1;
 };
@@ -258,12 +295,22 @@ TEST_F(DogmNode, ObjectsOverDdsAreThoseOfTheInProcessPipelineAcrossAReset) {
   startNode(domain);
   ASSERT_TRUE(scan_writer.waitForMatch(1, std::chrono::seconds(20)));
   ASSERT_TRUE(objects_reader.waitForMatch(1, std::chrono::seconds(20)));
+  // Handshake scans 10 s before the sequence: its first scan then resets the node's filter to
+  // the state after construction (a jump above time.max_gap_s), as a fresh pipeline starts.
+  const std::int64_t t_handshake = scans.front().timestamp_us - 10000000;
+  handshake(scan_writer, t_handshake, [&](std::int64_t t0) {
+    while (objects_reader.takeWait(omsg, std::chrono::milliseconds(500))) {
+      if (rdogm::convert::fromRosTime(omsg.header().stamp()) >= t0) return true;
+    }
+    return false;
+  });
   std::size_t received = 0, reported = 0, reported_after_jump = 0;
   rdogm_msgs::msg::RadarScan smsg;
   std::vector<rdogm::ObjectState> got;
   auto check = [&](const rdogm_msgs::msg::DynamicObjectArray& m) {
     std::int64_t stamp = 0;
     ASSERT_EQ(rdogm::convert::fromMsg(m, got, stamp), "");
+    if (stamp < scans.front().timestamp_us) return;  // a late answer to the handshake
     ASSERT_LT(received, scans.size());
     EXPECT_EQ(stamp, scans[received].timestamp_us) << "objects " << received;
     const auto& want = expected[received];
@@ -313,6 +360,7 @@ TEST_F(DogmNode, BadScansAreReportedSkippedAndTheNodeGoesOn) {
   startNode(domain);
   ASSERT_TRUE(scans.waitForMatch(1, std::chrono::seconds(20)));
   ASSERT_TRUE(grids.waitForMatch(1, std::chrono::seconds(20)));
+  gridHandshake(scans, grids, 100);  // grids stamped 100 us, 1100 us, ...: taken here
 
   rdogm::RadarScanData scan;
   scan.sensor.id = 1;
@@ -357,7 +405,7 @@ TEST_F(DogmNode, BadScansAreReportedSkippedAndTheNodeGoesOn) {
   while (stamps.size() < 5 && grids.takeWait(gmsg, std::chrono::seconds(10))) {
     ASSERT_EQ(rdogm::convert::fromMsg(gmsg, g), "");
     EXPECT_TRUE(gridValid(g, why)) << why;
-    stamps.push_back(g.timestamp_us);
+    if (g.timestamp_us >= 1000000) stamps.push_back(g.timestamp_us);  // not the handshake's
   }
   EXPECT_EQ(stamps, (std::vector<std::int64_t>{1000000, 1100000, 1150000, 11150000, 11200000}));
   EXPECT_FALSE(grids.takeWait(gmsg, std::chrono::milliseconds(500)));
@@ -391,6 +439,7 @@ TEST_F(DogmNode, MalformedCdrSamplesAreDroppedAndTheNodeGoesOn) {
   ASSERT_TRUE(scans.waitForMatch(1, std::chrono::seconds(20)));
   ASSERT_TRUE(corrupt.waitForMatch(1, std::chrono::seconds(20)));
   ASSERT_TRUE(grids.waitForMatch(1, std::chrono::seconds(20)));
+  const int handshakes = gridHandshake(scans, grids, 100);
 
   rdogm::RadarScanData scan = oneTargetScan();
   rdogm_msgs::msg::RadarScan msg;
@@ -414,12 +463,13 @@ TEST_F(DogmNode, MalformedCdrSamplesAreDroppedAndTheNodeGoesOn) {
   rdogm::GridSnapshot g;
   while (stamps.size() < 2 && grids.takeWait(gmsg, std::chrono::seconds(10))) {
     ASSERT_EQ(rdogm::convert::fromMsg(gmsg, g), "");
-    stamps.push_back(g.timestamp_us);
+    if (g.timestamp_us >= 1000000) stamps.push_back(g.timestamp_us);  // not the handshake's
   }
   EXPECT_EQ(stamps, (std::vector<std::int64_t>{1000000, 1200000}));
   EXPECT_EQ(stopNode(), 0);
   const std::string log = rdogm::test::readFile(dir_ / "node.log");
-  EXPECT_NE(log.find("stopped: 2 scans, 2 grids"), std::string::npos) << log;
+  const std::string used = std::to_string(2 + handshakes);
+  EXPECT_NE(log.find("stopped: " + used + " scans, " + used + " grids"), std::string::npos) << log;
 }
 
 TEST_F(DogmNode, AReaderThatStopsAcknowledgingCannotKeepTheNodeFromStopping) {
