@@ -15,7 +15,7 @@ seconds="${2:-${RDOGM_FUZZ_SECONDS:-60}}"
 shift $(( $# < 2 ? $# : 2 ))
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
-  targets=(radarscenes_json radarscenes_hdf5 ros2_input radar_scan)
+  targets=(radarscenes_json radarscenes_hdf5 ros2_input radar_scan radar_pcd)
 fi
 case "$build" in /*) ;; *) build="$root/$build" ;; esac
 export LSAN_OPTIONS="suppressions=$root/tests/sanitizers/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"

@@ -1,12 +1,13 @@
-# Dataset readers and writers (pure: no DDS): the RadarScenes layout. Used by dogm_sim, dogm_bridge,
-# dogm_eval and the recorder.
+# Dataset readers and writers (pure: no DDS): the RadarScenes layout and the nuScenes radar PCD
+# parser. Used by dogm_sim, dogm_bridge, dogm_eval and the recorder.
 add_library(rdogm_dataset
   src/geometry.cpp
   src/h5_util.cpp
   src/dataset.cpp
   src/sequence_reader.cpp
   src/writer.cpp
-  src/objects_gt.cpp)
+  src/objects_gt.cpp
+  src/radar_pcd.cpp)
 target_include_directories(rdogm_dataset PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rdogm_dataset PUBLIC rdogm_common PRIVATE rdogm_config nlohmann_json::nlohmann_json yaml-cpp)
 if(TARGET hdf5::hdf5)

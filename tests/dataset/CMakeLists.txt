@@ -1,4 +1,4 @@
-# Dataset readers and writers (components/dataset): the RadarScenes layout.
+# Dataset readers and writers (components/dataset): the RadarScenes layout, the nuScenes radar PCD.
 if(TARGET hdf5::hdf5)
   set(_rdogm_test_hdf5 hdf5::hdf5)
 else()
@@ -13,5 +13,8 @@ if(TARGET rdogm_dataset)
   rdogm_add_gtest(test_dataset_radarscenes_io
     SOURCES radarscenes_io_test.cpp
     LIBS rdogm_dataset ${_rdogm_test_hdf5} nlohmann_json::nlohmann_json)
+  rdogm_add_gtest(test_dataset_radar_pcd
+    SOURCES radar_pcd_test.cpp
+    LIBS rdogm_dataset)
 endif()
 

@@ -22,7 +22,9 @@ rdogm_add_fuzzer(fuzz_radarscenes_hdf5 rdogm_dataset rdogm_convert rdogm_objects
 rdogm_add_fuzzer(fuzz_ros2_input rdogm_ros2_input rdogm_convert rdogm_objects rdogm_dogm_core
                  rdogm_msgs)
 rdogm_add_fuzzer(fuzz_radar_scan rdogm_convert rdogm_objects rdogm_dogm_core rdogm_msgs)
-set(RDOGM_FUZZ_TARGETS fuzz_radarscenes_json fuzz_radarscenes_hdf5 fuzz_ros2_input fuzz_radar_scan)
+rdogm_add_fuzzer(fuzz_radar_pcd rdogm_dataset)
+set(RDOGM_FUZZ_TARGETS fuzz_radarscenes_json fuzz_radarscenes_hdf5 fuzz_ros2_input fuzz_radar_scan
+                       fuzz_radar_pcd)
 
 # Seed writer for make_corpus.sh (a plain program, no libFuzzer main).
 add_executable(fuzz_make_seeds make_seeds.cpp)

@@ -14,7 +14,9 @@ tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 
 "$bin/dogm_sim" --scenario crossing_vehicle --duration 0.03 --seed 1 --out "$tmp/ds" >/dev/null
-rm -rf "$corpus"
+# Only the folders made here: corpus/radar_pcd holds hand-made PCD seeds (no dogm_sim output).
+rm -rf "$corpus/radarscenes_json" "$corpus/radarscenes_hdf5" "$corpus/ros2_input" \
+       "$corpus/radar_scan"
 mkdir -p "$corpus/radarscenes_json" "$corpus/radarscenes_hdf5"
 cp "$tmp/ds/sensors.json" "$tmp/ds/sequences.json" "$tmp/ds/sequence_1/scenes.json" \
    "$corpus/radarscenes_json/"
