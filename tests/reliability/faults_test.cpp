@@ -300,10 +300,11 @@ TEST_F(Faults, NodeKilledMidSequenceAndRestartedRecoversAndTheExporterKeepsItsMa
   EXPECT_GE(after, 40) << "the restarted node processes the rest of the sequence\n"
                        << log("node2.log") << log("exporter.log");
   EXPECT_EQ(scans2, grids2) << "one grid per scan received";
-  // Lost: only what was in flight at the kill (the bridge's 10-deep history for the dead reader
-  // and the dead node's 10-deep queue); the bridge stalls on the dead reader until its lease
-  // (10 s) runs out instead of publishing into the void.
-  EXPECT_LE(published - before - grids2, 20)
+  // Lost: only what was in flight at the kill: the bridge's 10-deep history for the dead reader,
+  // the dead node's 10-deep queue, the scan in its hands and the grids in its 4-deep writer
+  // history that had not reached this reader; the bridge stalls on the dead reader until its
+  // lease (10 s) runs out instead of publishing into the void.
+  EXPECT_LE(published - before - grids2, 25)
       << "scans neither in a grid of node 1 we saw nor of node 2";
   EXPECT_GE(grids2, after);
   EXPECT_LE(grids2 - after, 5)
