@@ -22,6 +22,9 @@
 
 namespace {
 
+using rdogm::OdometrySample;
+using rdogm::RadarPoint;
+using rdogm::RadarPointsInfo;
 using rdogm::bridge::PendingScan;
 namespace convert = rdogm::convert;
 namespace fuzz = rdogm::fuzz;
