@@ -32,9 +32,9 @@ run_target() {
   # seeds, so what one machine passed the next repeats (a faster one gets further).
   if "$exe" -seed="${RDOGM_FUZZ_SEED:-1}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
        -artifact_prefix="$artifacts/" "$corpus" "$root/tests/fuzz/corpus/$t" >"$log" 2>&1; then
-    runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log")
+    runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
     cov=$(grep -oE 'cov: [0-9]+' "$log" | tail -1)
-    echo "fuzz_$t: ok, ${runs:-?} runs in $(( $(date +%s) - start )) s, $cov"
+    printf '%s\n' "fuzz_$t: ok, ${runs:-?} runs in $(( $(date +%s) - start )) s, $cov"
   else
     echo "fuzz_$t: FAILED (log $log)" >&2
     grep -E 'ERROR|SUMMARY|finding|runtime error|Test unit written' "$log" | head -8 >&2 || true
