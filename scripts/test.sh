@@ -24,6 +24,10 @@ jobs="${RDOGM_JOBS:-2}"
 # ccache (when installed): paths below the checkout are hashed relative to it, so a second clone
 # on this machine hits the cache too.
 export CCACHE_BASEDIR="$root" CCACHE_NOHASHDIR=1
+# Without a writable cache folder ccache is left out (the compiler runs as it is).
+if ! mkdir -p "${CCACHE_DIR:-${HOME:-/nonexistent}/.cache/ccache}" 2>/dev/null; then
+  export CCACHE_DISABLE=1
+fi
 
 t_start=$(date +%s)
 t_step=$t_start
