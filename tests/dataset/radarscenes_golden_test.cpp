@@ -21,8 +21,11 @@ struct RealRow {
   double range_sc, azimuth_sc, rcs, vr, vr_compensated, x_cc, y_cc, x_seq, y_seq;
 };
 
+const std::string kRealRowsCsv =
+    std::string(RDOGM_SHARED_DIR) + "/data/radarscenes_sequence1_first5.csv";
+
 std::vector<RealRow> loadRealRows() {
-  std::ifstream in(std::string(RDOGM_SHARED_DIR) + "/data/radarscenes_sequence1_first5.csv");
+  std::ifstream in(kRealRowsCsv);
   std::vector<RealRow> rows;
   std::string line;
   std::getline(in, line);  // header
@@ -58,6 +61,7 @@ std::map<int, rdogm::SensorMount> realMounts() {
 }  // namespace
 
 TEST(RadarScenesGolden, SensorToCarReproducesRealRowsTo1e5) {
+  if (!std::ifstream(kRealRowsCsv)) GTEST_SKIP() << "no " << kRealRowsCsv << " (the shared data)";
   const auto rows = loadRealRows();
   ASSERT_EQ(rows.size(), 5u);
   const auto mounts = realMounts();
@@ -80,6 +84,7 @@ TEST(RadarScenesGolden, RealSensorsJsonValuesAreTheDocumentedMountings) {
 // speed and yaw rate (odometry is not part of the five rows, so fit both): residuals stay at the
 // level of the time offset between the two scans (< 1 cm/s).
 TEST(RadarScenesGolden, VrCompensatedFormulaExplainsRealRows) {
+  if (!std::ifstream(kRealRowsCsv)) GTEST_SKIP() << "no " << kRealRowsCsv << " (the shared data)";
   const auto rows = loadRealRows();
   const auto mounts = realMounts();
   // Least squares over (vx, w): vr_comp - vr = vx·cos(a) + w·(mx·sin(a) − my·cos(a)).
