@@ -64,4 +64,20 @@ inline std::filesystem::path makeTempDir(const std::string& prefix) {
   return std::filesystem::path(mkdtemp(tmpl.data()));
 }
 
+/// A temporary folder (makeTempDir) removed with everything in it when the object goes.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& prefix = "rdogm_test") : path_(makeTempDir(prefix)) {}
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
 }  // namespace rdogm::test

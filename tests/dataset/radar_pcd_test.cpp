@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/process.hpp"
 #include "rdogm/radarscenes/format_error.hpp"
 
 namespace fs = std::filesystem;
@@ -162,21 +163,7 @@ std::string readBytes(const fs::path& p) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (fs::temp_directory_path() / "rdogm_pcd_XXXXXX").string();
-    path_ = mkdtemp(tmpl.data());
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using rdogm::test::TempDir;
 
 }  // namespace
 

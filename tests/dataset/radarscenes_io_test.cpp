@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/process.hpp"
 #include "rdogm/radarscenes/dataset.hpp"
 #include "rdogm/radarscenes/format_error.hpp"
 #include "rdogm/radarscenes/objects_gt.hpp"
@@ -22,21 +23,7 @@ namespace rs = rdogm::radarscenes;
 
 namespace {
 
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (fs::temp_directory_path() / "rdogm_rs_XXXXXX").string();
-    path_ = mkdtemp(tmpl.data());
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using rdogm::test::TempDir;
 
 std::vector<rdogm::SensorMount> testSensors() {
   rdogm::SensorMount a;

@@ -28,15 +28,9 @@ void unit(const char* key, double v) {
 }  // namespace
 
 ObjectParams ObjectParams::fromYamlFile(const std::string& path, config::KeyLog* log) {
-  const YAML::Node root = config::loadFile(kConfig, path);
-  const config::Source source{kConfig, path, log};
-  try {
-    return fromYaml(root, source);
-  } catch (const ConfigError& e) {
-    // validate() does not know the file: name it too (one line: file, key, problem).
-    if (!e.file().empty() || e.key().empty()) throw;
-    throw ConfigError(kConfig, path, e.key(), e.problem());
-  }
+  return config::readFile(kConfig, path, log, [](const YAML::Node& root, const config::Source& s) {
+    return fromYaml(root, s);
+  });
 }
 
 ObjectParams ObjectParams::fromYaml(const YAML::Node& root) {

@@ -27,6 +27,21 @@ namespace config {
 /// Parses a YAML file; throws ConfigError ("cannot read file", "not valid YAML: ...").
 YAML::Node loadFile(const std::string& config, const std::string& path);
 
+/// Reads the config file at `path` with `parse(root, source)`: the file is loaded, parsed and a
+/// refusal that does not name the file yet (a parameter struct's validate() knows only the key)
+/// gets it, so every refusal is one line with file, key and problem.
+template <class Parse>
+auto readFile(const std::string& config, const std::string& path, KeyLog* log, Parse parse) {
+  const YAML::Node root = loadFile(config, path);
+  const Source source{config, path, log};
+  try {
+    return parse(root, source);
+  } catch (const ConfigError& e) {
+    if (!e.file().empty() || e.key().empty()) throw;
+    throw ConfigError(config, path, e.key(), e.problem());
+  }
+}
+
 /// One YAML map of a config file. get() binds an optional key to a field (the field keeps its
 /// value when the key is absent), require() a mandatory one; finish() refuses keys nobody asked
 /// for. Key names in messages are full paths ("particles.max_per_cell",
