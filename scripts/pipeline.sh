@@ -1,12 +1,16 @@
 #!/usr/bin/env bash
 # The pipeline as separate processes over loopback Fast DDS on one sequence of a RadarScenes-layout
-# dataset: static_map_exporter, dogm_node and dogm_recorder start, dogm_bridge replays the
-# sequence; when it is done the rest are stopped with SIGTERM and every exit code is checked.
+# dataset (or one scene of a nuScenes root): static_map_exporter, dogm_node and dogm_recorder
+# start, dogm_bridge replays the sequence; when it is done the rest are stopped with SIGTERM and
+# every exit code is checked.
 # Writes OUT_DIR/{metrics.json,report.md,objects.csv,static_map.bt,frames/,overview.gif,logs/}.
 #
 # Usage: scripts/pipeline.sh --dataset DIR --sequence NAME --out OUT_DIR
+#        scripts/pipeline.sh --dataset NUSCENES_ROOT --scene NAME --out OUT_DIR
 #                            [--mode radar_centric|hsbof_rs] [--domain N] [--rate X] [--no-render]
 #                            [--secure KEYSTORE]
+# --scene: the scene is first written in the RadarScenes layout to OUT_DIR/dataset (dogm_convert),
+# which the bridge and the recorder then read.
 # --secure: DDS Security, each component with its identity folder KEYSTORE/<identity>
 # (config/security/make_test_pki.sh layout: bridge, dogm_node, recorder, static_map_exporter).
 # Binaries from build/bin of this repository (or $RDOGM_BIN). Domain from --domain, else
@@ -15,15 +19,16 @@
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-usage() { sed -n '2,14p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2; }
+usage() { sed -n '2,18p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2; }
 die() { echo "pipeline: $*" >&2; exit 2; }
 
-dataset="" sequence="" out="" mode="radar_centric" domain="${ROS_DOMAIN_ID:-0}" rate="0" render=1
+dataset="" sequence="" scene="" out="" mode="radar_centric" domain="${ROS_DOMAIN_ID:-0}" rate="0" render=1
 secure=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --dataset) dataset="${2:-}"; shift 2 ;;
     --sequence) sequence="${2:-}"; shift 2 ;;
+    --scene) scene="${2:-}"; shift 2 ;;
     --out) out="${2:-}"; shift 2 ;;
     --mode) mode="${2:-}"; shift 2 ;;
     --domain) domain="${2:-}"; shift 2 ;;
@@ -35,7 +40,8 @@ while [ $# -gt 0 ]; do
   esac
 done
 [ -n "$dataset" ] || die "--dataset is required"
-[ -n "$sequence" ] || die "--sequence is required"
+[ -n "$sequence" ] || [ -n "$scene" ] || die "--sequence (or --scene for a nuScenes root) is required"
+[ -z "$sequence" ] || [ -z "$scene" ] || die "--sequence and --scene exclude each other"
 [ -n "$out" ] || die "--out is required"
 [ -d "$dataset" ] || die "dataset folder '$dataset' does not exist"
 case "$mode" in radar_centric|hsbof_rs) ;; *) die "--mode must be radar_centric or hsbof_rs" ;; esac
@@ -45,16 +51,22 @@ case "$mode" in radar_centric|hsbof_rs) ;; *) die "--mode must be radar_centric 
 if [ "${RDOGM_NO_NETNS:-0}" != "1" ]; then
   export RDOGM_NO_NETNS=1
   exec bash "$root/scripts/netns.sh" bash "${BASH_SOURCE[0]}" --dataset "$dataset" \
-    --sequence "$sequence" --out "$out" --mode "$mode" --domain "$domain" --rate "$rate" \
+    ${sequence:+--sequence "$sequence"} ${scene:+--scene "$scene"} --out "$out" --mode "$mode" --domain "$domain" --rate "$rate" \
     $([ "$render" = 1 ] || echo --no-render) ${secure:+--secure "$secure"}
 fi
 
 bin="${RDOGM_BIN:-$root/build/bin}"
-for b in dogm_bridge dogm_node dogm_recorder static_map_exporter; do
+for b in dogm_bridge dogm_node dogm_recorder static_map_exporter dogm_convert; do
   [ -x "$bin/$b" ] || die "missing executable $bin/$b (build first: cmake --build build)"
 done
 mkdir -p "$out/logs"
 logs="$out/logs"
+if [ -n "$scene" ]; then  # a nuScenes scene: read as a RadarScenes-layout dataset from here on
+  rm -rf "$out/dataset"
+  "$bin/dogm_convert" --nuscenes "$dataset" --scene "$scene" --out "$out/dataset" \
+    >"$logs/dogm_convert.log" 2>&1 || { cat "$logs/dogm_convert.log" >&2; die "dogm_convert failed"; }
+  dataset="$out/dataset" sequence="$scene"
+fi
 
 declare -A pids=()
 stop_all() {
@@ -62,9 +74,14 @@ stop_all() {
 }
 trap stop_all EXIT
 
-fail_component() {  # name, reason
+fail_component() {  # name, reason; the other components' logs follow (what they saw meanwhile)
   echo "pipeline: $1 failed ($2); last lines of $logs/$1.log:" >&2
   tail -n 20 "$logs/$1.log" >&2 || true
+  for other in "$logs"/*.log; do
+    [ "$other" = "$logs/$1.log" ] && continue
+    echo "pipeline: last lines of $other:" >&2
+    tail -n 8 "$other" >&2 || true
+  done
   exit 1
 }
 

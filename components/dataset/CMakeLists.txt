@@ -7,9 +7,10 @@ add_library(rdogm_dataset
   src/sequence_reader.cpp
   src/writer.cpp
   src/objects_gt.cpp
-  src/radar_pcd.cpp)
+  src/radar_pcd.cpp
+  src/nuscenes.cpp)
 target_include_directories(rdogm_dataset PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(rdogm_dataset PUBLIC rdogm_common PRIVATE rdogm_config nlohmann_json::nlohmann_json yaml-cpp)
+target_link_libraries(rdogm_dataset PUBLIC rdogm_common PUBLIC rdogm_config PRIVATE nlohmann_json::nlohmann_json yaml-cpp)
 if(TARGET hdf5::hdf5)
   target_link_libraries(rdogm_dataset PRIVATE hdf5::hdf5)
 else()
@@ -18,3 +19,9 @@ else()
 endif()
 target_compile_options(rdogm_dataset PRIVATE ${RDOGM_WARNINGS})
 set_target_properties(rdogm_dataset PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# dogm_convert: a nuScenes scene as a RadarScenes-layout dataset.
+add_executable(dogm_convert tools/dogm_convert_main.cpp)
+target_link_libraries(dogm_convert PRIVATE rdogm_dataset rdogm_config CLI11::CLI11)
+target_compile_options(dogm_convert PRIVATE ${RDOGM_WARNINGS})
+target_compile_definitions(dogm_convert PRIVATE RDOGM_CONFIG_DIR="${RDOGM_CONFIG_DIR}")

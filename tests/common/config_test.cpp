@@ -9,13 +9,17 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <string>
 
 #include "rdogm/common/config.hpp"
+#include "rdogm/dataset/nuscenes.hpp"
 #include "rdogm/dogm/object_params.hpp"
 #include "rdogm/dogm/params.hpp"
 #include "rdogm/static_map/params.hpp"
@@ -52,8 +56,19 @@ void expectShippedEqualsDefaults(const std::string& file, const KeyLog& shipped,
                                     << ") is not in the shipped file";
     const auto it = shipped.find(key);
     ASSERT_NE(it, shipped.end()) << key;
-    EXPECT_EQ(it->second, value) << file << ": key '" << key << "': shipped " << it->second
-                                 << ", code default " << value;
+    // Numbers agree to 1e-12 (relative): a default in radians read back in degrees is not exact.
+    char* end_a = nullptr;
+    char* end_b = nullptr;
+    const double a = std::strtod(it->second.c_str(), &end_a);
+    const double b = std::strtod(value.c_str(), &end_b);
+    const bool numbers = !it->second.empty() && !value.empty() && *end_a == '\0' && *end_b == '\0';
+    if (numbers) {
+      EXPECT_LE(std::abs(a - b), 1e-12 * std::max(1.0, std::abs(b)))
+          << file << ": key '" << key << "': shipped " << it->second << ", code default " << value;
+    } else {
+      EXPECT_EQ(it->second, value)
+          << file << ": key '" << key << "': shipped " << it->second << ", code default " << value;
+    }
   }
   EXPECT_EQ(shipped.size(), defaults.size());
 }
@@ -83,6 +98,21 @@ TEST(Config, StaticMapDefaultsAreTheShippedStaticMapYaml) {
   const rdogm::config::Source src{"static_map config", "", &defaults};
   rdogm::static_map::StaticMapParams::fromYaml(YAML::Node(), src);
   expectShippedEqualsDefaults(file, shipped, defaults);
+}
+
+TEST(Config, NuScenesReaderDefaultsAreTheShippedNuScenesReaderYaml) {
+  const std::string file = kConfigDir + "/nuscenes_reader.yaml";
+  KeyLog shipped, defaults;
+  const rdogm::dataset::NuScenesOptions from_file =
+      rdogm::dataset::NuScenesOptions::fromYaml(file, &shipped);
+  const rdogm::config::Source src{"nuScenes reader config", "", &defaults};
+  const rdogm::dataset::NuScenesOptions code =
+      rdogm::dataset::NuScenesOptions::fromYaml(YAML::Node(), src);
+  expectShippedEqualsDefaults(file, shipped, defaults);
+  // The lists (not in the key log): channels, and the filter's kept states.
+  EXPECT_EQ(from_file.channels, code.channels);
+  EXPECT_EQ(from_file.filter.invalid_states, code.filter.invalid_states);
+  EXPECT_EQ(from_file.filter.ambig_states, code.filter.ambig_states);
 }
 
 /// The message of the ConfigError that reading `text` (as a file) throws.

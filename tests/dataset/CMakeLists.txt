@@ -1,4 +1,5 @@
-# Dataset readers and writers (components/dataset): the RadarScenes layout, the nuScenes radar PCD.
+# Dataset readers and writers (components/dataset): the RadarScenes layout, the nuScenes radar PCD
+# and scene reader.
 if(TARGET hdf5::hdf5)
   set(_rdogm_test_hdf5 hdf5::hdf5)
 else()
@@ -16,5 +17,8 @@ if(TARGET rdogm_dataset)
   rdogm_add_gtest(test_dataset_radar_pcd
     SOURCES radar_pcd_test.cpp
     LIBS rdogm_dataset)
+  rdogm_add_gtest(test_dataset_nuscenes
+    SOURCES nuscenes_test.cpp
+    LIBS rdogm_dataset nlohmann_json::nlohmann_json)
 endif()
 

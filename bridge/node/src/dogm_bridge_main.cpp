@@ -1,7 +1,7 @@
 // dogm_bridge: the sensor bridge. Publishes one rdogm_msgs/RadarScan per radar scan of a
-// RadarScenes-layout sequence (real or simulated) on rt/radar/scan, paced in real time × --rate
-// (0: as fast as the subscribers keep up, lossless), with the ego pose and velocities filled.
-// Exits 0 at the end of the sequence once every sample is acknowledged.
+// RadarScenes-layout sequence (real or simulated) or of a nuScenes scene on rt/radar/scan, paced in
+// real time × --rate (0: as fast as the subscribers keep up, lossless), with the ego pose and
+// velocities filled. Exits 0 at the end of the sequence once every sample is acknowledged.
 // --ros2-input: instead, converts ROS 2 radar topics (rt/radar/points sensor_msgs/PointCloud2,
 // rt/radar/returns radar_msgs/RadarScan) with rt/odom (nav_msgs/Odometry) into the same
 // rt/radar/scan stream until SIGINT/SIGTERM (ros2_input_node.cpp; docs/ros2.md).
@@ -9,12 +9,14 @@
 
 #include <chrono>
 #include <cstdio>
+#include <functional>
 #include <optional>
 #include <string>
 #include <thread>
 
 #include "rdogm/bridge/ros2_input_node.hpp"
 #include "rdogm/convert/convert.hpp"
+#include "rdogm/dataset/nuscenes.hpp"
 #include "rdogm/dds/endpoint.hpp"
 #include "rdogm/dds/lossless_write.hpp"
 #include "rdogm/dds/shutdown.hpp"
@@ -42,8 +44,9 @@ int main(int argc, char** argv) {
       "dogm_bridge: publishes rdogm_msgs/RadarScan on rt/radar/scan, from a "
       "RadarScenes-layout sequence (--dataset, --sequence) or from ROS 2 radar topics "
       "and odometry (--ros2-input, docs/ros2.md)"};
-  std::string dataset_dir, sequence, profiles, secure_dir;
+  std::string dataset_dir, sequence, scene_name, profiles, secure_dir;
   std::string config = std::string(RDOGM_CONFIG_DIR) + "/sim/radarscenes_reader.yaml";
+  std::string nuscenes_config = std::string(RDOGM_CONFIG_DIR) + "/nuscenes_reader.yaml";
   double rate = 1.0;
   std::optional<int> domain;
   int wait_readers = 1;
@@ -52,12 +55,16 @@ int main(int argc, char** argv) {
   rdogm::bridge::Ros2InputOptions ros2;
   ros2.sensors_file = std::string(RDOGM_CONFIG_DIR) + "/sensors.yaml";
   bool ros2_input = false;
-  auto* dataset_opt = app.add_option("--dataset", dataset_dir, "RadarScenes-layout dataset folder");
+  auto* dataset_opt = app.add_option("--dataset", dataset_dir,
+                                     "RadarScenes-layout dataset folder, or a nuScenes root");
   auto* sequence_opt = app.add_option("--sequence", sequence, "sequence name, e.g. sequence_1");
+  auto* scene_opt =
+      app.add_option("--scene", scene_name, "nuScenes scene name (with a nuScenes root)");
+  scene_opt->excludes(sequence_opt);
   auto* ros2_flag = app.add_flag("--ros2-input", ros2_input,
                                  "convert ROS 2 radar topics (rt/radar/points, rt/radar/returns) "
                                  "and rt/odom instead of replaying a dataset");
-  ros2_flag->excludes(dataset_opt)->excludes(sequence_opt);
+  ros2_flag->excludes(dataset_opt)->excludes(sequence_opt)->excludes(scene_opt);
   app.add_option("--sensors", ros2.sensors_file,
                  "--ros2-input: mountings by frame_id and timing bounds (YAML)");
   app.add_option("--inputs", ros2.inputs, "--ros2-input: radar topics to subscribe")
@@ -73,7 +80,8 @@ int main(int argc, char** argv) {
                  "replay speed: 1 = real time, 2 = twice as fast, 0 = as fast as "
                  "the subscribers keep up (nothing dropped)")
       ->check(CLI::Range(0.0, 1000.0));
-  app.add_option("--config", config, "reader options (YAML)");
+  app.add_option("--config", config, "RadarScenes-layout reader options (YAML)");
+  app.add_option("--nuscenes-config", nuscenes_config, "nuScenes reader options (YAML)");
   app.add_option("--domain", domain, "DDS domain id (default: ROS_DOMAIN_ID, else 0)");
   app.add_option("--profiles", profiles, "Fast DDS XML profiles file");
   app.add_option("--secure", secure_dir, rdogm::dds::kSecureOptionHelp);
@@ -99,18 +107,36 @@ int main(int argc, char** argv) {
     ros2.match_timeout_s = match_timeout_s;
     return rdogm::bridge::runRos2Input(ros2);
   }
-  if (dataset_dir.empty() || sequence.empty()) {
-    return fail("--dataset and --sequence are required (or --ros2-input)");
-  }
-
+  // The scans to replay: a RadarScenes-layout sequence or a nuScenes scene, read the same way.
   std::optional<rdogm::radarscenes::SequenceReader> reader;
+  std::optional<rdogm::dataset::NuScenesScene> scene;
   try {
-    const auto options = rdogm::radarscenes::ReaderOptions::fromYaml(config);
-    const auto dataset = rdogm::radarscenes::Dataset::open(dataset_dir, options);
-    reader.emplace(rdogm::radarscenes::SequenceReader::open(dataset, sequence));
+    if (!scene_name.empty()) {
+      if (dataset_dir.empty()) return fail("--scene needs --dataset NUSCENES_ROOT");
+      if (rdogm::dataset::nuScenesVersionDir(dataset_dir).empty()) {
+        return fail("--scene: " + dataset_dir + " is not a nuScenes root (no v1.0-*/scene.json)");
+      }
+      scene.emplace(rdogm::dataset::NuScenesScene::open(
+          dataset_dir, scene_name, rdogm::dataset::NuScenesOptions::fromYaml(nuscenes_config)));
+      sequence = scene_name;
+    } else {
+      if (dataset_dir.empty() || sequence.empty()) {
+        return fail(
+            "--dataset and --sequence (or --scene for a nuScenes root) are required, or "
+            "--ros2-input");
+      }
+      const auto options = rdogm::radarscenes::ReaderOptions::fromYaml(config);
+      const auto dataset = rdogm::radarscenes::Dataset::open(dataset_dir, options);
+      reader.emplace(rdogm::radarscenes::SequenceReader::open(dataset, sequence));
+    }
   } catch (const std::exception& e) {
     return fail(e.what());
   }
+  const std::function<bool(rdogm::radarscenes::ScanRecord&)> next_scan =
+      [&](rdogm::radarscenes::ScanRecord& r) { return scene ? scene->next(r) : reader->next(r); };
+  const std::size_t total =
+      scene ? scene->scanTimestamps().size() : reader->scanTimestamps().size();
+  const auto summary = [&] { return scene ? scene->stats().summary() : reader->stats().summary(); };
 
   rdogm::dds::installShutdownHandlers();
   try {
@@ -130,7 +156,6 @@ int main(int argc, char** argv) {
                   std::to_string(popts.domain_id) + ")");
     }
 
-    const std::size_t total = reader->scanTimestamps().size();
     std::fprintf(stderr, "dogm_bridge: %s: %zu scans, rate %g, domain %d\n", sequence.c_str(),
                  total, rate, popts.domain_id);
     rdogm::radarscenes::ScanRecord record;
@@ -141,7 +166,7 @@ int main(int argc, char** argv) {
     std::size_t sent = 0;
     bool first = true;
     rdogm::dds::LosslessWriteState scan_writes(rdogm::dds::LosslessPolicy{"dogm_bridge"});
-    while (!rdogm::dds::shutdownRequested() && reader->next(record)) {
+    while (!rdogm::dds::shutdownRequested() && next_scan(record)) {
       if (first) {
         first_us = record.scan.timestamp_us;
         first = false;
@@ -180,7 +205,7 @@ int main(int argc, char** argv) {
       return fail("not every scan was acknowledged within 30 s");
     }
     std::fprintf(stderr, "dogm_bridge: done: %zu scans published; reader %s\n", sent,
-                 reader->stats().summary().c_str());
+                 summary().c_str());
     return rdogm::dds::shutdownRequested() && sent < total ? 130 : 0;
   } catch (const std::exception& e) {
     return fail(e.what());

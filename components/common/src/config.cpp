@@ -1,6 +1,8 @@
 #include "rdogm/common/config.hpp"
 
 #include <algorithm>
+#include <cstdlib>
+#include <filesystem>
 
 namespace rdogm {
 
@@ -29,6 +31,18 @@ ConfigError::ConfigError(const std::string& message)
     : std::runtime_error(message), problem_(message) {}
 
 namespace config {
+
+std::string shippedConfigDir(const std::string& compiled_dir) {
+  namespace fs = std::filesystem;
+  if (const char* env = std::getenv("RDOGM_CONFIG_DIR"); env != nullptr && *env != '\0') return env;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path candidate = exe.parent_path().parent_path().parent_path() / "config";
+    if (fs::is_regular_file(candidate / "dogm.yaml", ec)) return candidate.string();
+  }
+  return compiled_dir;
+}
 
 YAML::Node loadFile(const std::string& config, const std::string& path) {
   try {

@@ -20,6 +20,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "rdogm/common/config.hpp"
+#include "rdogm/dataset/nuscenes.hpp"
 #include "rdogm/dogm/pipeline.hpp"
 #include "rdogm/eval/evaluator.hpp"
 #include "rdogm/eval/gt_window.hpp"
@@ -43,20 +45,13 @@ struct InputError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-std::string configDir() {
-  if (const char* env = std::getenv("RDOGM_CONFIG_DIR"); env != nullptr && *env != '\0') return env;
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path candidate = exe.parent_path().parent_path().parent_path() / "config";
-    if (fs::is_regular_file(candidate / "dogm.yaml", ec)) return candidate.string();
-  }
-  return RDOGM_CONFIG_DIR;
-}
-
 struct Options {
   std::string dataset;
   std::vector<std::string> sequences;
+  std::vector<std::string> scenes;  // nuScenes root: scene names
+  std::string format;               // empty: recognised from the folder
+  std::string nuscenes_config;
+  bool boxes_gt = false;
   std::string split = "validation";
   std::string mode;  // empty: the config's
   std::string config;
@@ -208,6 +203,35 @@ std::vector<std::string> diagnosticsNotes(const Diagnostics& d, bool predictions
   return n;
 }
 
+/// A temporary folder removed on destruction (the RadarScenes-layout copy of a nuScenes scene).
+class TempFolder {
+ public:
+  TempFolder() {
+    std::string pattern = (fs::temp_directory_path() / "dogm_eval_nuscenes_XXXXXX").string();
+    if (::mkdtemp(pattern.data()) == nullptr) {
+      throw std::runtime_error("cannot create a temporary folder in " +
+                               fs::temp_directory_path().string());
+    }
+    path_ = pattern;
+  }
+  ~TempFolder() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  TempFolder(const TempFolder&) = delete;
+  TempFolder& operator=(const TempFolder&) = delete;
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+/// One sequence to evaluate and the dataset it is in.
+struct EvalSource {
+  radarscenes::Dataset dataset;
+  std::string sequence;
+};
+
 /// The output directory's staging area: everything is written here and moved into place at the
 /// end; on failure it is removed, so no partial output (and no metrics.json) is left.
 class Staging {
@@ -251,7 +275,7 @@ int run(const Options& opt) {
     throw InputError("--gt-window must be a number > 0");
   }
   if (opt.render_ppc < 1) throw InputError("--render-scale must be >= 1");
-  const std::string cfg_dir = configDir();
+  const std::string cfg_dir = config::shippedConfigDir(RDOGM_CONFIG_DIR);
   const bool predictions_mode = !opt.predictions.empty();
 
   dogm::DogmParams params =
@@ -280,20 +304,62 @@ int run(const Options& opt) {
 
   if (!fs::is_directory(opt.dataset))
     throw InputError("--dataset: not a directory: " + opt.dataset);
-  const radarscenes::Dataset ds = radarscenes::Dataset::open(opt.dataset, ropts);
-  std::vector<std::string> seqs;
-  if (opt.sequences.empty()) {
-    if (opt.split != "validation" && opt.split != "train" && opt.split != "all") {
-      throw InputError("--split must be validation, train or all (got '" + opt.split + "')");
+  if (!opt.format.empty() && opt.format != "radarscenes" && opt.format != "nuscenes") {
+    throw InputError("--format must be radarscenes or nuscenes (got '" + opt.format + "')");
+  }
+  const bool nuscenes = opt.format == "nuscenes" ||
+                        (opt.format.empty() && !dataset::nuScenesVersionDir(opt.dataset).empty());
+  std::vector<EvalSource> sources;
+  std::unique_ptr<TempFolder> converted;  // a nuScenes scene in the RadarScenes layout
+  std::vector<std::string> input_notes;
+  if (nuscenes) {
+    if (!opt.sequences.empty()) {
+      throw InputError(
+          "--sequence names a RadarScenes-layout sequence; a nuScenes root takes "
+          "--scene NAME");
     }
-    seqs = ds.sequenceNames(opt.split);
-    if (seqs.empty()) throw InputError("--split " + opt.split + ": no sequences in the dataset");
+    const dataset::NuScenesOptions nopts = dataset::NuScenesOptions::fromYaml(
+        opt.nuscenes_config.empty() ? cfg_dir + "/nuscenes_reader.yaml" : opt.nuscenes_config);
+    const std::vector<std::string> all = dataset::nuScenesSceneNames(opt.dataset);
+    for (const std::string& s : opt.scenes) {
+      if (std::find(all.begin(), all.end(), s) == all.end()) {
+        throw InputError("--scene: no scene named '" + s + "' in " + opt.dataset);
+      }
+    }
+    converted = std::make_unique<TempFolder>();
+    for (const std::string& scene_name : opt.scenes.empty() ? all : opt.scenes) {
+      dataset::NuScenesScene scene = dataset::NuScenesScene::open(opt.dataset, scene_name, nopts);
+      const fs::path dir = converted->path() / scene_name;
+      dataset::convertNuScenesScene(scene, dir.string(), opt.boxes_gt);
+      const std::string line = "nuScenes " + scene_name + " (" +
+                               (scene.sweeps() ? "sweeps, each radar at its native rate"
+                                               : "key frames only, each radar at about 2 Hz") +
+                               "): " + scene.stats().summary();
+      if (!opt.quiet) std::fprintf(stderr, "dogm_eval: %s\n", line.c_str());
+      input_notes.push_back(line + ".");
+      sources.push_back(EvalSource{radarscenes::Dataset::open(dir.string(), ropts), scene_name});
+    }
   } else {
-    for (const std::string& s : opt.sequences) {
-      if (!fs::is_directory(ds.sequenceDir(s)))
-        throw InputError("--sequence: no such sequence: " + s);
+    if (!opt.scenes.empty()) {
+      throw InputError("--scene needs a nuScenes root (a folder with v1.0-*/scene.json); " +
+                       opt.dataset + " is read as a RadarScenes-layout dataset");
     }
-    seqs = opt.sequences;
+    const radarscenes::Dataset ds = radarscenes::Dataset::open(opt.dataset, ropts);
+    std::vector<std::string> seqs;
+    if (opt.sequences.empty()) {
+      if (opt.split != "validation" && opt.split != "train" && opt.split != "all") {
+        throw InputError("--split must be validation, train or all (got '" + opt.split + "')");
+      }
+      seqs = ds.sequenceNames(opt.split);
+      if (seqs.empty()) throw InputError("--split " + opt.split + ": no sequences in the dataset");
+    } else {
+      for (const std::string& s : opt.sequences) {
+        if (!fs::is_directory(ds.sequenceDir(s)))
+          throw InputError("--sequence: no such sequence: " + s);
+      }
+      seqs = opt.sequences;
+    }
+    for (const std::string& s : seqs) sources.push_back(EvalSource{ds, s});
   }
 
   // Predictions to score (--predictions), grouped by (sequence, timestamp).
@@ -347,7 +413,9 @@ int run(const Options& opt) {
   std::vector<render::GtBox> gt_boxes;
   const auto wall0 = std::chrono::steady_clock::now();
 
-  for (const std::string& seq : seqs) {
+  for (const EvalSource& source : sources) {
+    const radarscenes::Dataset& ds = source.dataset;
+    const std::string& seq = source.sequence;
     radarscenes::SequenceReader reader = radarscenes::SequenceReader::open(ds, seq);
     const std::size_t total = reader.scanTimestamps().size();
     // Ground truth: objects_gt.csv where present.
@@ -546,6 +614,18 @@ int run(const Options& opt) {
         "mean of the track's labelled points in the window; velocity = least-squares slope of "
         "their positions over time (unknown below 0.1 s span); box by the RadarGNN rule";
   }
+  if (nuscenes) {
+    ctx.gt_source =
+        opt.boxes_gt ? "nuScenes moving boxes (vehicle.moving, pedestrian.moving, a moving "
+                       "cycle.with_rider) interpolated to each scan, objects_gt.csv"
+                     : "nuScenes moving boxes through their radar points: a point inside a moving "
+                       "box (margin in config/nuscenes_reader.yaml) carries its instance";
+    if (opt.boxes_gt) {
+      ctx.centre_definition =
+          "the annotated box centre interpolated to the scan time, velocity "
+          "from the bracketing annotations";
+    }
+  }
   ctx.gt_window_s = opt.gt_window_s;
   {
     std::ostringstream g;
@@ -566,6 +646,7 @@ int run(const Options& opt) {
                         "extracted after every scan (HDBSCAN* over the particles of cells whose "
                         "most probable state is dynamic).");
   }
+  for (const std::string& s : input_notes) ctx.notes.push_back(s);
   for (const std::string& s : diagnosticsNotes(diag, predictions_mode)) ctx.notes.push_back(s);
   std::vector<eval::ReportRun> runs{eval::ReportRun{"", m}};
   for (auto& r : compare_runs) runs.push_back(r);
@@ -601,7 +682,18 @@ std::string oneLine(std::string s) {
 int main(int argc, char** argv) {
   Options opt;
   CLI::App app{"dogm_eval: offline evaluation of the radar-centric DOGM (paper Tables I and II)"};
-  app.add_option("--dataset", opt.dataset, "RadarScenes-layout dataset directory")->required();
+  app.add_option("--dataset", opt.dataset,
+                 "RadarScenes-layout dataset directory, or a nuScenes root (v1.0-*/ tables)")
+      ->required();
+  app.add_option("--scene", opt.scenes,
+                 "nuScenes scene to evaluate (repeatable; default: every scene of the root)");
+  app.add_option("--format", opt.format,
+                 "radarscenes | nuscenes (default: recognised from the --dataset folder)");
+  app.add_option("--nuscenes-config", opt.nuscenes_config,
+                 "nuScenes reader options (default config/nuscenes_reader.yaml)");
+  app.add_flag("--boxes-gt", opt.boxes_gt,
+               "nuScenes: score against every moving box (objects_gt.csv) instead of the boxes "
+               "with radar points (point labels)");
   app.add_option("--sequence", opt.sequences,
                  "sequence to evaluate (repeatable); default: --split");
   app.add_option("--split", opt.split, "validation | train | all (when no --sequence)");

@@ -24,6 +24,11 @@ namespace rdogm {
 
 namespace config {
 
+/// The folder of the shipped config files for a tool: $RDOGM_CONFIG_DIR if set, else the
+/// `config/` folder of the source tree the executable was built in (<tree>/build/bin/<tool>), else
+/// `compiled_dir` (the build's RDOGM_CONFIG_DIR).
+std::string shippedConfigDir(const std::string& compiled_dir);
+
 /// Parses a YAML file; throws ConfigError ("cannot read file", "not valid YAML: ...").
 YAML::Node loadFile(const std::string& config, const std::string& path);
 
