@@ -1,5 +1,6 @@
 // dogm_bridge over loopback DDS: every scan of a simulated sequence reaches a reader, in order,
-// none lost, content equal to what the RadarScenes-layout reader delivers; then exit code 0.
+// none lost, content equal to what the RadarScenes-layout reader delivers; then exit code 0. The
+// same for a synthetic nuScenes scene (tests/common/nuscenes_root.hpp) against the nuScenes reader.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -10,9 +11,11 @@
 #include <string>
 #include <vector>
 
+#include "../common/nuscenes_root.hpp"
 #include "../common/process.hpp"
 #include "../dds/dds_test_util.hpp"
 #include "rdogm/convert/convert.hpp"
+#include "rdogm/dataset/nuscenes.hpp"
 #include "rdogm/dds/endpoint.hpp"
 #include "rdogm/dds/topics.hpp"
 #include "rdogm/radarscenes/dataset.hpp"
@@ -73,6 +76,54 @@ TEST(BridgeLoopback, EveryScanOfASimulatedSequenceArrivesInOrderAndIntact) {
       EXPECT_NEAR(got[i].detections[k].x_m, expected[i].detections[k].x_m, 1e-4);
     }
   }
+  fs::remove_all(dir);
+}
+
+TEST(BridgeLoopback, EveryScanOfANuScenesSceneArrivesInOrder) {
+  const fs::path dir = rdogm::test::makeTempDir("rdogm_bridge");
+  const std::string bin = RDOGM_BIN_DIR;
+  const rdogm::test::MiniNuScenes mini(true);  // key frames and sweeps of two radars
+  mini.write(dir / "nuscenes");
+  // What the nuScenes reader delivers in-process with the bridge's default options: the reference.
+  rdogm::dataset::NuScenesScene scene = rdogm::dataset::NuScenesScene::open(
+      (dir / "nuscenes").string(), rdogm::test::kSceneName,
+      rdogm::dataset::NuScenesOptions::fromYaml(std::string(RDOGM_CONFIG_DIR) +
+                                                "/nuscenes_reader.yaml"));
+  std::vector<rdogm::RadarScanData> expected;
+  rdogm::radarscenes::ScanRecord rec;
+  while (scene.next(rec)) expected.push_back(rec.scan);
+  ASSERT_EQ(expected.size(), mini.scans().size());
+
+  // A domain of its own: nothing left of the previous bridge run can reach this reader.
+  const int domain = rdogm::test::testDomain() + 1;
+  rdogm::dds::ParticipantOptions o;
+  o.domain_id = domain;
+  o.name = "bridge_nuscenes_test_reader";
+  rdogm::dds::Participant participant(o);
+  rdogm::dds::Reader<rdogm_msgs::msg::RadarScanPubSubType> scans(
+      participant, rdogm::dds::topics::kRadarScan, rdogm::dds::topics::radarScanLosslessQos());
+
+  const pid_t pid = rdogm::test::spawnProcess(
+      {bin + "/dogm_bridge", "--dataset", (dir / "nuscenes").string(), "--scene",
+       rdogm::test::kSceneName, "--rate", "0", "--domain", std::to_string(domain)},
+      dir / "bridge.log");
+  ASSERT_GT(pid, 0);
+  std::vector<rdogm::RadarScanData> got;
+  rdogm_msgs::msg::RadarScan msg;
+  while (got.size() < expected.size() && scans.takeWait(msg, std::chrono::seconds(20))) {
+    rdogm::RadarScanData s;
+    ASSERT_EQ(rdogm::convert::fromMsg(msg, s), "");
+    got.push_back(s);
+  }
+  EXPECT_EQ(rdogm::test::waitProcess(pid, std::chrono::seconds(60)), 0)
+      << "dogm_bridge failed: " << rdogm::test::readFile(dir / "bridge.log");
+
+  ASSERT_EQ(got.size(), expected.size()) << "scans lost";
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    ASSERT_EQ(got[i].timestamp_us, expected[i].timestamp_us) << "order broken at " << i;
+  }
+  EXPECT_EQ(got.front().detections.size(), expected.front().detections.size());
+  EXPECT_EQ(got.front().sensor.id, expected.front().sensor.id);
   fs::remove_all(dir);
 }
 

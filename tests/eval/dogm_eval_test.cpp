@@ -1,6 +1,8 @@
 // dogm_eval end to end on a simulated crossing_vehicle dataset (paper sensors): metrics.json schema
 // and ranges, Table I numbers of both modes, --predictions with perfect and corrupt input, bad
-// arguments, --render.
+// arguments, --render. dogm_eval --scene and dogm_convert on a synthetic nuScenes root
+// (tests/common/nuscenes_root.hpp) and their refusals, and dogm_eval on the real scene-0916 where
+// it is present.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -14,6 +16,7 @@
 #include <sstream>
 #include <string>
 
+#include "../common/nuscenes_root.hpp"
 #include "../common/process.hpp"
 #include "rdogm/eval/objects_csv.hpp"
 #include "rdogm/radarscenes/dataset.hpp"
@@ -32,8 +35,10 @@ struct RunResult {
   std::string err;
 };
 
-RunResult run(const std::string& args, const fs::path& err_file) {
-  const std::string cmd = kBin + "/dogm_eval " + args + " 2>" + err_file.string() + " >/dev/null";
+/// Runs the built `tool` (dogm_eval, dogm_convert) with `args`; its stderr goes to `err_file`.
+RunResult runTool(const std::string& tool, const std::string& args, const fs::path& err_file) {
+  const std::string cmd =
+      kBin + "/" + tool + " " + args + " 2>" + err_file.string() + " >/dev/null";
   const int rc = std::system(cmd.c_str());
   RunResult r;
   r.exit_code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
@@ -42,6 +47,10 @@ RunResult run(const std::string& args, const fs::path& err_file) {
   ss << in.rdbuf();
   r.err = ss.str();
   return r;
+}
+
+RunResult run(const std::string& args, const fs::path& err_file) {
+  return runTool("dogm_eval", args, err_file);
 }
 
 std::size_t lines(const std::string& s) {
@@ -296,6 +305,194 @@ TEST_F(DogmEvalTool, BadArgumentsExitTwoWithOneLine) {
   for (const char* d : {"b1", "b2", "b3", "b5"}) {
     EXPECT_FALSE(fs::exists(root_ / d / "metrics.json")) << d;
   }
+}
+
+TEST_F(DogmEvalTool, SceneOnARadarScenesLayoutDatasetIsRefusedWithOneLine) {
+  const fs::path out = root_ / "scene_on_radarscenes";
+  const RunResult r = run("--dataset " + dataset_.string() + " --scene " + rdogm::test::kSceneName +
+                              " --out " + out.string(),
+                          root_ / "scene_on_radarscenes.err");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(lines(r.err), 1u) << r.err;
+  EXPECT_NE(r.err.find("--scene needs a nuScenes root"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out / "metrics.json"));
+}
+
+/// The synthetic nuScenes root's key frames (no sweeps): 6 scans of two radars, the moving car's
+/// radar points inside its box in every RADAR_FRONT scan.
+const rdogm::test::MiniNuScenes& keyFramesOnly() {
+  static const rdogm::test::MiniNuScenes mini(false);
+  return mini;
+}
+
+/// Detections the devkit filter keeps over every key frame.
+std::size_t keptDetections(const rdogm::test::MiniNuScenes& mini) {
+  std::size_t n = 0;
+  for (const rdogm::test::ScanSpec& s : mini.keyFrames()) n += mini.keptPoints(s).size();
+  return n;
+}
+
+// dogm_eval and dogm_convert on synthetic nuScenes roots written once: complete, without
+// sample_annotation.json, and without the last key frame's PCD file.
+class DogmEvalNuScenes : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = fs::temp_directory_path() / ("rdogm_eval_nuscenes_" + std::to_string(::getpid()));
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+    nuscenes_ = root_ / "nuscenes";
+    keyFramesOnly().write(nuscenes_);
+    no_annotations_ = root_ / "nuscenes_no_annotations";
+    keyFramesOnly().write(no_annotations_);
+    fs::remove(no_annotations_ / rdogm::test::kVersion / "sample_annotation.json");
+    no_pcd_ = root_ / "nuscenes_no_pcd";
+    keyFramesOnly().write(no_pcd_);
+    missing_pcd_ = keyFramesOnly().keyFrames().back().filename;
+    fs::remove(no_pcd_ / missing_pcd_);
+  }
+  static void TearDownTestSuite() {
+    std::error_code ec;
+    fs::remove_all(root_, ec);
+  }
+  static fs::path root_, nuscenes_, no_annotations_, no_pcd_;
+  static std::string missing_pcd_;  // relative to no_pcd_
+};
+fs::path DogmEvalNuScenes::root_, DogmEvalNuScenes::nuscenes_, DogmEvalNuScenes::no_annotations_,
+    DogmEvalNuScenes::no_pcd_;
+std::string DogmEvalNuScenes::missing_pcd_;
+
+TEST_F(DogmEvalNuScenes, SceneIsEvaluatedAsOneSequenceNamedAfterIt) {
+  const std::string scene = rdogm::test::kSceneName;
+  const fs::path out = root_ / "eval";
+  const RunResult r = run("--dataset " + nuscenes_.string() + " --scene " + scene + " --out " +
+                              out.string() + " --quiet",
+                          root_ / "eval.err");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::size_t scans = keyFramesOnly().keyFrames().size();
+  ASSERT_EQ(scans, 6u);
+  const nlohmann::json j = readJson(out / "metrics.json");
+  EXPECT_EQ(j["frames"].get<std::size_t>(), scans);  // one frame per radar scan
+  EXPECT_EQ(j["sequences"], nlohmann::json::array({scene}));
+  EXPECT_EQ(j["input"]["scans"].get<std::size_t>(), scans);
+  EXPECT_EQ(j["input"]["detections"].get<std::size_t>(), keptDetections(keyFramesOnly()));
+  for (const rdogm::eval::ObjectRow& row :
+       rdogm::eval::readObjectsCsv((out / "objects.csv").string())) {
+    EXPECT_EQ(row.sequence, scene);
+  }
+  EXPECT_NE(rdogm::test::readFile(out / "report.md").find("nuScenes"), std::string::npos);
+
+  const fs::path boxes = root_ / "eval_boxes";
+  const RunResult b = run("--dataset " + nuscenes_.string() + " --scene " + scene +
+                              " --boxes-gt --out " + boxes.string() + " --quiet",
+                          root_ / "eval_boxes.err");
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  EXPECT_EQ(readJson(boxes / "metrics.json")["frames"].get<std::size_t>(), scans);
+}
+
+TEST_F(DogmEvalNuScenes, RefusalsExitTwoWithOneLineNamingTheProblem) {
+  const std::string scene = rdogm::test::kSceneName;
+  struct Case {
+    std::string args;    // without --out
+    std::string needle;  // the line names the problem
+  };
+  const std::vector<Case> cases = {
+      {"--dataset " + nuscenes_.string() + " --scene scene-9999", "scene-9999"},
+      {"--dataset " + nuscenes_.string() + " --sequence " + scene, "--sequence"},
+      {"--dataset " + no_annotations_.string() + " --scene " + scene, "sample_annotation.json"},
+      {"--dataset " + no_pcd_.string() + " --scene " + scene,
+       fs::path(missing_pcd_).filename().string()},
+      {"--dataset " + nuscenes_.string() + " --scene " + scene + " --format bogus", "bogus"},
+  };
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    SCOPED_TRACE(cases[k].args);
+    const fs::path out = root_ / ("refused_" + std::to_string(k));
+    const RunResult r = run(cases[k].args + " --out " + out.string(),
+                            root_ / ("refused_" + std::to_string(k) + ".err"));
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(lines(r.err), 1u) << r.err;
+    EXPECT_EQ(r.err.rfind("dogm_eval: ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(cases[k].needle), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out / "metrics.json"));
+  }
+}
+
+TEST_F(DogmEvalNuScenes, ConvertWritesTheSceneAsARadarScenesLayoutDataset) {
+  const std::string scene = rdogm::test::kSceneName;
+  const fs::path out = root_ / "converted";
+  const RunResult r =
+      runTool("dogm_convert",
+              "--nuscenes " + nuscenes_.string() + " --scene " + scene + " --out " + out.string(),
+              root_ / "converted.err");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const fs::path& f : {out / "sensors.json", out / "sequences.json",
+                            out / scene / "radar_data.h5", out / scene / "scenes.json"}) {
+    EXPECT_TRUE(fs::is_regular_file(f)) << f;
+  }
+  EXPECT_FALSE(fs::exists(out / scene / "objects_gt.csv"));
+  // The written dataset reads back with the scene's scans.
+  namespace rs = rdogm::radarscenes;
+  const rs::Dataset ds = rs::Dataset::open(out.string());
+  rs::SequenceReader reader = rs::SequenceReader::open(ds, scene);
+  EXPECT_EQ(reader.scanTimestamps().size(), keyFramesOnly().keyFrames().size());
+
+  const fs::path boxes = root_ / "converted_boxes";
+  const RunResult b = runTool("dogm_convert",
+                              "--nuscenes " + nuscenes_.string() + " --scene " + scene +
+                                  " --boxes-gt --out " + boxes.string(),
+                              root_ / "converted_boxes.err");
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  for (const fs::path& f :
+       {boxes / "sensors.json", boxes / "sequences.json", boxes / scene / "radar_data.h5",
+        boxes / scene / "scenes.json", boxes / scene / "objects_gt.csv"}) {
+    EXPECT_TRUE(fs::is_regular_file(f)) << f;
+  }
+}
+
+TEST_F(DogmEvalNuScenes, ConvertRefusalsExitTwoWithOneLineNamingTheProblem) {
+  const std::string scene = rdogm::test::kSceneName;
+  const fs::path not_a_root = root_ / "not_a_root";
+  fs::create_directories(not_a_root);
+  struct Case {
+    fs::path nuscenes;
+    std::string needle;
+  };
+  const std::vector<Case> cases = {
+      {not_a_root, "not a nuScenes root"},
+      {no_pcd_, fs::path(missing_pcd_).filename().string()},
+  };
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    SCOPED_TRACE(cases[k].nuscenes.string());
+    const fs::path out = root_ / ("convert_refused_" + std::to_string(k));
+    const RunResult r = runTool(
+        "dogm_convert",
+        "--nuscenes " + cases[k].nuscenes.string() + " --scene " + scene + " --out " + out.string(),
+        root_ / ("convert_refused_" + std::to_string(k) + ".err"));
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(lines(r.err), 1u) << r.err;
+    EXPECT_EQ(r.err.rfind("dogm_convert: ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(cases[k].needle), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out / "sequences.json"));
+  }
+}
+
+// The real nuScenes scene-0916 (../shared/data, CC BY-NC-SA: read only here): key frames only.
+TEST(DogmEvalNuScenesScene0916, EvaluatesTheSharedScene) {
+  const fs::path root = fs::path(RDOGM_SHARED_DIR) / "data" / "nuscenes-scene-0916";
+  if (!fs::is_directory(root / "v1.0-mini")) {
+    GTEST_SKIP() << "nuScenes scene-0916 not found at " << root.string()
+                 << " (shared test data, not in the repository)";
+  }
+  const rdogm::test::TempDir tmp("rdogm_eval_scene0916");
+  const fs::path out = tmp.path() / "eval";
+  const RunResult r =
+      run("--dataset " + root.string() + " --scene scene-0916 --out " + out.string() + " --quiet",
+          tmp.path() / "eval.err");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = readJson(out / "metrics.json");
+  EXPECT_EQ(j["sequences"], nlohmann::json::array({"scene-0916"}));
+  EXPECT_EQ(j["frames"].get<long>(), 205);
+  EXPECT_EQ(j["input"]["scans"].get<long>(), 205);
+  EXPECT_EQ(j["input"]["detections"].get<long>(), 6993);  // the devkit filter's points
 }
 
 }  // namespace
