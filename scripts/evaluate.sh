@@ -8,6 +8,9 @@
 #                                        seeds, simulation and filter, for a mean Table I; SEEDS=
 #                                        "" leaves it out)
 #   ASSEMBLE_ONLY=1 scripts/evaluate.sh OUT_DIR   (rewrite the document from existing runs)
+#   NUSCENES=ROOT NUSCENES_SCENE=NAME scripts/evaluate.sh   (the real scene, both modes; default
+#                                        ../shared/data/nuscenes-scene-0916, scene-0916; left out
+#                                        where the folder is absent)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="${RDOGM_BIN:-$here/build/bin}"
@@ -49,11 +52,24 @@ for sd in $seeds; do  # Table I over several seeds (crossing scenarios only: sec
     done
   done
 done
+nus="${NUSCENES:-$here/../shared/data/nuscenes-scene-0916}"
+nus_scene="${NUSCENES_SCENE:-scene-0916}"
+if [[ -d "$nus" ]]; then
+  for m in "${modes[@]}"; do
+    [[ -n "${ASSEMBLE_ONLY:-}" ]] && break
+    echo "evaluate.sh: nuScenes $nus_scene / $m" >&2
+    "$bin/dogm_eval" --dataset "$nus" --scene "$nus_scene" --mode "$m" --seed "$seed" \
+      --out "$out/nuscenes_$m" --quiet --details --render --render-every 25 --render-crop 40
+  done
+else
+  echo "evaluate.sh: $nus not found: the nuScenes section is left out" >&2
+  nus=""
+fi
 rev="$(git -C "$here" rev-parse --short HEAD 2>/dev/null || echo unknown)"
 dirty="$(git -C "$here" status --porcelain -- components/dogm config 2>/dev/null | head -c1 | wc -c)"
-python3 - "$out" "$doc" "$rev" "$dirty" "$seed" "$seeds" <<'PY'
-import json, sys, os, datetime
-out, doc, rev, dirty, seed, seeds = sys.argv[1:7]
+python3 - "$out" "$doc" "$rev" "$dirty" "$seed" "$seeds" "$nus" "$nus_scene" "$here" <<'PY'
+import json, sys, os, datetime, math
+out, doc, rev, dirty, seed, seeds, nus, nus_scene, here = sys.argv[1:10]
 seeds = seeds.split()
 S = ["crossing_vehicle", "crossing_pedestrian", "urban"]
 M = ["hsbof_rs", "radar_centric"]
@@ -230,6 +246,93 @@ w("- **Urban / Table II**: AP is low because recall and precision are low — nu
   + ", ".join(f"{c} recall {100*ur2['recall'][c]:.1f} % / precision {100*ur2['precision'][c]:.1f} %" for c in low)
   + ") — and because classes are confused (table above): slow objects are told apart by speed, but car / large "
   "vehicle / two-wheeler extents from radar clusters overlap.")
+def nuscenes_section():
+    # The real scene: per-track matches, predictions on parked vehicles, precision without the
+    # predictions on moving objects that have no radar points in the window.
+    vdir = next(os.path.join(nus, d) for d in sorted(os.listdir(nus))
+                if os.path.isfile(os.path.join(nus, d, "scene.json")))
+    tab = lambda n: json.load(open(os.path.join(vdir, n + ".json")))
+    scene = next(r for r in tab("scene") if r["name"] == nus_scene)
+    stime = {r["token"]: r["timestamp"] for r in tab("sample") if r["scene_token"] == scene["token"]}
+    cat = {r["token"]: r["name"] for r in tab("category")}
+    att = {r["token"]: r["name"] for r in tab("attribute")}
+    icat = {r["token"]: cat[r["category_token"]] for r in tab("instance")}
+    boxes = {}  # instance -> [(t, x, y, w, l, yaw, attributes)]
+    for a in tab("sample_annotation"):
+        if a["sample_token"] not in stime: continue
+        q = a["rotation"]; yaw = math.atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] ** 2 + q[3] ** 2))
+        boxes.setdefault(a["instance_token"], []).append(
+            (stime[a["sample_token"]], a["translation"][0], a["translation"][1], a["size"][0], a["size"][1], yaw,
+             {att[t] for t in a["attribute_tokens"]}))
+    for v in boxes.values(): v.sort(key=lambda b: b[0])
+    def box_at(v, t):  # nearest annotation in time (parked boxes do not move; moving ones: 0.25 s at most)
+        return min(v, key=lambda b: abs(b[0] - t))
+    def inside(b, x, y, margin):
+        dx, dy = x - b[1], y - b[2]; c, s_ = math.cos(b[5]), math.sin(b[5])
+        return abs(c * dx + s_ * dy) <= b[4] / 2 + margin and abs(-s_ * dx + c * dy) <= b[3] / 2 + margin
+    parked = {i: v for i, v in boxes.items() if icat[i].startswith("vehicle.") and
+              any(a in ("vehicle.parked", "cycle.without_rider") for b in v for a in b[6])}
+    moving = {i: v for i, v in boxes.items() if any(a in ("vehicle.moving", "pedestrian.moving", "cycle.with_rider")
+                                                    for b in v for a in b[6])}
+    w(f"\n## Real radar: nuScenes {nus_scene} (one 20 s scene, key frames only)\n")
+    w(f"`dogm_eval --dataset {os.path.relpath(nus, here)} --scene {nus_scene}` "
+      "with the shipped config: five Continental ARS 408-21 radars, each at about 2 Hz (the sweeps are not in the "
+      "shared copy), 205 scans, the devkit's point filter. Ground truth: the moving boxes through their radar "
+      "points (docs/nuscenes_io.md), counted in a frame when the object has points in the 0.5 s window and is "
+      "inside the grid; 2 m gate. This is one real scene at 2 Hz, not a replication of the paper's tables. "
+      "Columns beyond Table I: the share of predictions within 2 m of a counted object among those not lying on "
+      "a moving object without points in the window (its box grown by 1 m), and the share of frames with a "
+      "prediction on a parked vehicle (its box grown by 0.5 m).\n")
+    w("| method | frames | recall (%) | precision (%) | precision, moving objects without points not counted (%) | frames with a prediction on a parked vehicle (%) | Δx (m) | Δv (m/s) | N.P. |")
+    w("|---|---|---|---|---|---|---|---|---|")
+    per_track = {}
+    near = {}  # mode -> mean dynamic cells / particles within 1 m of the most seen track's centre
+    for m in M:
+        d = os.path.join(out, f"nuscenes_{m}")
+        met_n = json.load(open(os.path.join(d, "metrics.json")))
+        t = met_n["table1"]
+        preds = list(csv.DictReader(open(os.path.join(d, "objects.csv"))))
+        gts = list(csv.DictReader(open(os.path.join(d, "gt_details.csv"))))
+        gt_at = {}
+        for g in gts: gt_at.setdefault(g["timestamp_us"], []).append((float(g["x"]), float(g["y"])))
+        near_gt = lambda p: any(math.hypot(float(p["x_seq"]) - x, float(p["y_seq"]) - y) < 2.0
+                                for x, y in gt_at.get(p["timestamp_us"], []))
+        matched = sum(1 for p in preds if near_gt(p))
+        on_moving = sum(1 for p in preds if not near_gt(p) and any(
+            inside(box_at(v, int(p["timestamp_us"])), float(p["x_seq"]), float(p["y_seq"]), 1.0) for v in moving.values()))
+        prec2 = matched / (len(preds) - on_moving) if len(preds) > on_moving else 0.0
+        frames_parked = len({p["timestamp_us"] for p in preds if any(
+            inside(box_at(v, int(p["timestamp_us"])), float(p["x_seq"]), float(p["y_seq"]), 0.5) for v in parked.values())})
+        w(f"| {label[m]} | {met_n['frames']} | {100*t['recall']:.1f} | {100*t['precision']:.1f} | {100*prec2:.1f} | "
+          f"{100*frames_parked/met_n['frames']:.1f} | {t['dx_m']:.2f} | {t['dv_mps']:.2f} | {t['mean_particles']:.0f} |")
+        top = max({g["track_id"] for g in gts}, key=lambda k: sum(g["track_id"] == k for g in gts)) if gts else ""
+        tg = [g for g in gts if g["track_id"] == top]
+        if tg:
+            near[m] = (icat.get(top, ""), sum(int(g["dynamic_cells_1m"]) for g in tg) / len(tg),
+                       sum(int(g["cells_1m"]) for g in tg) / len(tg), sum(int(g["particles_1m"]) for g in tg) / len(tg))
+        for r in gts:
+            e = per_track.setdefault(r["track_id"], {"class": r["class"], "frames": 0})
+            e["frames"] += 1 if m == M[0] else 0
+            e[m] = e.get(m, 0) + (float(r["nearest_pred_m"]) < 2.0)
+    w("\nPer moving track (frames with radar points in the window; frames matched within 2 m):\n")
+    w("| track (instance) | category | frames with points | " + " | ".join(f"matched, {label[m]}" for m in M) + " |")
+    w("|---|---|---|" + "---|" * len(M))
+    for tid, e in sorted(per_track.items(), key=lambda kv: -kv[1]["frames"]):
+        w(f"| {tid[:8]} | {icat.get(tid, e['class'])} | {e['frames']} | " +
+          " | ".join(f"{e.get(m, 0)} ({100*e.get(m, 0)/e['frames']:.0f} %)" for m in M) + " |")
+    if "radar_centric" in near:
+        c, dyn, cells, parts = near["radar_centric"]
+        w(f"\nWhat limits it (radar-centric): around the centre of the most seen object ({c}) the grid holds on "
+          f"average {dyn:.1f} dynamic of {cells:.0f} cells within 1 m and {parts:.1f} particles. One detection puts at "
+          "most f_d(0)·rcs' ≈ 0.4·rcs' occupied mass on a cell (eqs. 6, 12), so a cell hit once stays most likely "
+          "unknown and gets no particles (births need dynamic as the most probable state); at 13–20 Hz a moving "
+          "object's cells are hit several times before it leaves them, at 2 Hz a bus at 3–5 m/s has moved 1.5–2.5 m "
+          "before the same radar sees it again. The per-scan min–max RCS normalisation (eq. 11) weakens most real "
+          "points further: a scan's kept points span −4…20 dBsm (medians of the per-scan minimum and maximum), so the "
+          "bus's 0–10 dBsm points get rcs' ≈ 0.2–0.6.")
+    w("\nRendered frames: `OUT_DIR/nuscenes_radar_centric/frames/` (every 25th scan, 40 m around the ego).")
+if nus:
+    nuscenes_section()
 w("\n## Reproduce\n\n```\ncmake -S . -B build -DCMAKE_BUILD_TYPE=Release && cmake --build build -j2 --target dogm_sim dogm_eval\nscripts/evaluate.sh out/evaluation\n```\n")
 open(doc, "w").write("\n".join(L) + "\n")
 print(f"evaluate.sh: wrote {doc}", file=sys.stderr)
