@@ -272,18 +272,6 @@ ScenarioConfig loadScenarioConfig(const std::string& path) {
   return c;
 }
 
-std::string defaultConfigDir() {
-  namespace fs = std::filesystem;
-  if (const char* env = std::getenv("RDOGM_CONFIG_DIR"); env != nullptr && *env != '\0') {
-    return env;
-  }
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path candidate = exe.parent_path().parent_path().parent_path() / "config";
-    if (fs::is_directory(candidate / "sim", ec)) return candidate.string();
-  }
-  return RDOGM_CONFIG_DIR;
-}
+std::string defaultConfigDir() { return config::shippedConfigDir(RDOGM_CONFIG_DIR); }
 
 }  // namespace rdogm::sim

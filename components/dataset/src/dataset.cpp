@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "coverage_yaml.hpp"
 #include "json_util.hpp"
 #include "rdogm/common/config.hpp"
 #include "rdogm/radarscenes/format_error.hpp"
@@ -15,8 +16,6 @@ namespace rdogm::radarscenes {
 namespace fs = std::filesystem;
 
 namespace {
-
-constexpr double kDegToRad = M_PI / 180.0;
 
 // Natural order: digits compare as numbers ("sequence_2" < "sequence_10").
 bool naturalLess(const std::string& a, const std::string& b) {
@@ -96,17 +95,7 @@ ReaderOptions ReaderOptions::fromYaml(const std::string& path) {
   config::Section r(root, source);
   {
     config::Section cov = r.sub("coverage_defaults");
-    double fov_deg = o.coverage_defaults.fov_half_rad / kDegToRad;
-    double az_std_deg = o.coverage_defaults.azimuth_std_rad / kDegToRad;
-    cov.get("fov_half_deg", fov_deg);
-    cov.get("azimuth_std_deg", az_std_deg);
-    o.coverage_defaults.fov_half_rad = fov_deg * kDegToRad;
-    o.coverage_defaults.azimuth_std_rad = az_std_deg * kDegToRad;
-    cov.get("min_range_m", o.coverage_defaults.min_range_m);
-    cov.get("max_range_m", o.coverage_defaults.max_range_m);
-    cov.get("range_std_m", o.coverage_defaults.range_std_m);
-    cov.get("range_rate_std_mps", o.coverage_defaults.range_rate_std_mps);
-    cov.finish();
+    dataset::readCoverage(cov, o.coverage_defaults);
   }
   r.get("decimate", o.decimate);
   r.get("recompute_vr_compensated", o.recompute_vr_compensated);

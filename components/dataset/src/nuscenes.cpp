@@ -9,6 +9,7 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "coverage_yaml.hpp"
 #include "json_util.hpp"
 #include "rdogm/common/config.hpp"
 #include "rdogm/common/frames.hpp"
@@ -23,7 +24,6 @@ using radarscenes::FormatError;
 
 namespace {
 
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 constexpr double kUsToS = 1e-6;
 
 /// Seconds between two microsecond timestamps, exact in the difference (no 1.5e15 in a double).
@@ -207,17 +207,7 @@ NuScenesOptions NuScenesOptions::fromYaml(const YAML::Node& root, const config::
     }
     {
       config::Section cov = r.sub("coverage");
-      double fov_deg = o.coverage.fov_half_rad / kDegToRad;
-      double az_std_deg = o.coverage.azimuth_std_rad / kDegToRad;
-      cov.get("fov_half_deg", fov_deg);
-      cov.get("azimuth_std_deg", az_std_deg);
-      o.coverage.fov_half_rad = fov_deg * kDegToRad;
-      o.coverage.azimuth_std_rad = az_std_deg * kDegToRad;
-      cov.get("min_range_m", o.coverage.min_range_m);
-      cov.get("max_range_m", o.coverage.max_range_m);
-      cov.get("range_std_m", o.coverage.range_std_m);
-      cov.get("range_rate_std_mps", o.coverage.range_rate_std_mps);
-      cov.finish();
+      readCoverage(cov, o.coverage);
     }
     r.get("recompute_compensated", o.recompute_compensated);
     r.get("velocity_window_s", o.velocity_window_s);
