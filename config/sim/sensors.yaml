@@ -36,6 +36,26 @@ sensor_sets:
     - {id: 4, name: radar_4, x_m: 3.663, y_m: 0.873, yaw_rad: 1.484, fov_half_deg: 70.0,
        min_range_m: 0.5, max_range_m: 100.0, rate_hz: 13.5, phase_s: 0.0555,
        range_std_m: 0.15, azimuth_std_deg: 1.0, range_rate_std_mps: 0.10}
+  # An ARS 408-like set: the five Continental ARS 408-21 of the nuScenes car at its mountings
+  # (calibrated_sensor of scene-0916), each with the near scan of the data sheet (±60°, 70 m,
+  # distance σ 0.10 m, azimuth σ 1°, velocity σ 0.12 m/s; config/nuscenes_reader.yaml has the
+  # source) at 13 Hz (the sweeps' rate), staggered.
+  ars408:
+    - {id: 1, name: radar_front, x_m: 3.412, y_m: 0.000, yaw_deg: 0.20, fov_half_deg: 60.0,
+       min_range_m: 0.2, max_range_m: 70.0, rate_hz: 13.0, phase_s: 0.000,
+       range_std_m: 0.10, azimuth_std_deg: 1.0, range_rate_std_mps: 0.12}
+    - {id: 2, name: radar_front_left, x_m: 2.422, y_m: 0.800, yaw_deg: 88.36, fov_half_deg: 60.0,
+       min_range_m: 0.2, max_range_m: 70.0, rate_hz: 13.0, phase_s: 0.015,
+       range_std_m: 0.10, azimuth_std_deg: 1.0, range_rate_std_mps: 0.12}
+    - {id: 3, name: radar_front_right, x_m: 2.422, y_m: -0.800, yaw_deg: -90.98, fov_half_deg: 60.0,
+       min_range_m: 0.2, max_range_m: 70.0, rate_hz: 13.0, phase_s: 0.031,
+       range_std_m: 0.10, azimuth_std_deg: 1.0, range_rate_std_mps: 0.12}
+    - {id: 4, name: radar_back_left, x_m: -0.562, y_m: 0.628, yaw_deg: 174.41, fov_half_deg: 60.0,
+       min_range_m: 0.2, max_range_m: 70.0, rate_hz: 13.0, phase_s: 0.046,
+       range_std_m: 0.10, azimuth_std_deg: 1.0, range_rate_std_mps: 0.12}
+    - {id: 5, name: radar_back_right, x_m: -0.562, y_m: -0.618, yaw_deg: -176.11, fov_half_deg: 60.0,
+       min_range_m: 0.2, max_range_m: 70.0, rate_hz: 13.0, phase_s: 0.062,
+       range_std_m: 0.10, azimuth_std_deg: 1.0, range_rate_std_mps: 0.12}
 
 radar_model:
   # A target of this RCS is detected up to the sensor's max_range_m; others up to

@@ -1,5 +1,6 @@
-// dogm_sim: all three scenarios are written in the RadarScenes layout and read back consistently;
-// the radar model behaves physically; same seed → identical bytes; CLI refuses bad input.
+// dogm_sim: every shipped scenario is written in the RadarScenes layout with every sensor set and
+// read back consistently; the radar model behaves physically; same seed → identical bytes; CLI
+// refuses bad input.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -18,6 +19,7 @@
 #include "rdogm/radarscenes/geometry.hpp"
 #include "rdogm/radarscenes/objects_gt.hpp"
 #include "rdogm/radarscenes/sequence_reader.hpp"
+#include "rdogm/sim/sim_config.hpp"
 
 namespace fs = std::filesystem;
 namespace rs = rdogm::radarscenes;
@@ -142,10 +144,14 @@ void checkConsistency(const std::string& scenario) {
       }
     }
   }
-  // Static points compensate to about 0 (noise, azimuth error × ego speed).
+  // Static points compensate to about 0: range-rate noise plus azimuth error × ego speed (the
+  // bound grows by 0.03 m/s per m/s of the fastest ego speed of the run).
   ASSERT_GT(static_vr.size(), 100u);
   std::sort(static_vr.begin(), static_vr.end());
-  EXPECT_LT(static_vr[static_vr.size() * 99 / 100], 0.5);
+  double ego_max_mps = 0.0;
+  for (const auto& rec : l.scans)
+    ego_max_mps = std::max(ego_max_mps, std::fabs(rec.scan.ego.vx_mps));
+  EXPECT_LT(static_vr[static_vr.size() * 99 / 100], 0.3 + 0.03 * ego_max_mps);
   EXPECT_LT(static_vr.back(), 2.0);
   // Object points lie on their ground-truth outline (up to measurement noise).
   ASSERT_GT(object_dist.size(), 50u);
@@ -163,6 +169,63 @@ void checkConsistency(const std::string& scenario) {
 TEST(DogmSim, CrossingVehicleReadsBackConsistently) { checkConsistency("crossing_vehicle"); }
 TEST(DogmSim, CrossingPedestrianReadsBackConsistently) { checkConsistency("crossing_pedestrian"); }
 TEST(DogmSim, UrbanReadsBackConsistently) { checkConsistency("urban"); }
+
+TEST(DogmSim, SlowPedestrianReadsBackConsistently) { checkConsistency("slow_pedestrian"); }
+TEST(DogmSim, PedestrianSteppingOutReadsBackConsistently) {
+  checkConsistency("pedestrian_stepping_out");
+}
+TEST(DogmSim, CyclistDiagonalReadsBackConsistently) { checkConsistency("cyclist_diagonal"); }
+TEST(DogmSim, BusCrossingReadsBackConsistently) { checkConsistency("bus_crossing"); }
+TEST(DogmSim, DriveByReadsBackConsistently) { checkConsistency("drive_by"); }
+TEST(DogmSim, EgoTurningReadsBackConsistently) { checkConsistency("ego_turning"); }
+
+TEST(DogmSim, EveryShippedScenarioRunsWithEverySensorSet) {
+  const std::vector<std::string> names = rdogm::sim::shippedScenarios(RDOGM_CONFIG_DIR);
+  const std::vector<std::string> expected{
+      "bus_crossing", "crossing_pedestrian", "crossing_vehicle",        "cyclist_diagonal",
+      "drive_by",     "ego_turning",         "pedestrian_stepping_out", "slow_pedestrian",
+      "urban"};
+  EXPECT_EQ(names, expected);
+  const std::map<std::string, std::size_t> sensors_of{
+      {"paper", 5}, {"radarscenes", 4}, {"ars408", 5}};
+  for (const std::string& name : names) {
+    for (const auto& [set, n] : sensors_of) {
+      SCOPED_TRACE(name + " / " + set);
+      const fs::path out = tempRoot() / ("all_" + name + "_" + set);
+      const RunResult r = runSim("--scenario " + name + " --sensors " + set +
+                                 " --duration 1 --out " + out.string());
+      ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+      const auto ds = rs::Dataset::open(out.string());
+      EXPECT_EQ(ds.sensors().size(), n);
+      auto reader = rs::SequenceReader::open(ds, "sequence_1");
+      EXPECT_GT(reader.scanTimestamps().size(), 10u * n);  // every radar at 13-20 Hz for 1 s
+    }
+  }
+}
+
+TEST(DogmSim, SlowPedestrianStaysBelowTheRangeRateThresholdForEveryRadar) {
+  // The radial part of the pedestrian's true velocity, seen from each radar of the paper's set at
+  // each scan, stays below 0.35 m/s (the moving threshold is 0.5 m/s, config/dogm.yaml).
+  const Loaded& l = dataset("slow_pedestrian");
+  ASSERT_FALSE(l.gt.empty());
+  double max_radial = 0.0;
+  std::size_t rows = 0;
+  for (const auto& rec : l.scans) {
+    double sx = 0.0, sy = 0.0;
+    rdogm::vehicleToWorld(rec.scan.ego, rec.scan.sensor.x_m, rec.scan.sensor.y_m, sx, sy);
+    for (const auto& g : l.gt) {
+      if (g.timestamp_us != rec.scan.timestamp_us) continue;
+      const double dx = g.x_seq_m - sx, dy = g.y_seq_m - sy, r = std::hypot(dx, dy);
+      const double radial = std::fabs((g.vx_seq_mps * dx + g.vy_seq_mps * dy) / r);
+      max_radial = std::max(max_radial, radial);
+      EXPECT_NEAR(std::hypot(g.vx_seq_mps, g.vy_seq_mps), 0.8, 1e-6);
+      ++rows;
+    }
+  }
+  EXPECT_GT(rows, 1000u);
+  EXPECT_LT(max_radial, 0.35);
+  EXPECT_GT(max_radial, 0.2);  // not a standing pedestrian either
+}
 
 TEST(DogmSim, CrossingCarDrivesAt30KmhAndReadsZeroWhenPerpendicular) {
   const Loaded& l = dataset("crossing_vehicle");

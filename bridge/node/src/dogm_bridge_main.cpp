@@ -42,8 +42,8 @@ int fail(const std::string& message) {
 int main(int argc, char** argv) {
   CLI::App app{
       "dogm_bridge: publishes rdogm_msgs/RadarScan on rt/radar/scan, from a "
-      "RadarScenes-layout sequence (--dataset, --sequence) or from ROS 2 radar topics "
-      "and odometry (--ros2-input, docs/ros2.md)"};
+      "RadarScenes-layout sequence (--dataset, --sequence), a nuScenes scene (--dataset, "
+      "--scene) or from ROS 2 radar topics and odometry (--ros2-input, docs/ros2.md)"};
   std::string dataset_dir, sequence, scene_name, profiles, secure_dir;
   std::string config = std::string(RDOGM_CONFIG_DIR) + "/sim/radarscenes_reader.yaml";
   std::string nuscenes_config = std::string(RDOGM_CONFIG_DIR) + "/nuscenes_reader.yaml";

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -26,20 +27,23 @@ int fail(const std::string& msg) {
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "dogm_sim: simulate a radar scenario (crossing_vehicle, crossing_pedestrian, urban) and "
-      "write it as a RadarScenes-layout dataset (sensors.json, sequences.json, "
+      "dogm_sim: simulate a radar scenario (config/sim/<NAME>.yaml) and write it as a "
+      "RadarScenes-layout dataset (sensors.json, sequences.json, "
       "sequence_1/{radar_data.h5,scenes.json,objects_gt.csv})."};
   std::string scenario_name, out_dir, sensor_set, config_file, sensors_config_file;
   std::uint64_t seed = 1;
   double duration_s = 0.0;
   app.add_option("--scenario", scenario_name,
-                 "crossing_vehicle | crossing_pedestrian | urban (config/sim/<NAME>.yaml)")
+                 "a scenario of config/sim/<NAME>.yaml (crossing_vehicle, crossing_pedestrian, "
+                 "urban, slow_pedestrian, ...)")
       ->required();
   app.add_option("--out", out_dir, "dataset directory to write (replaced if it exists)")
       ->required();
   app.add_option("--seed", seed, "random seed (same seed: byte-identical output)");
   app.add_option("--duration", duration_s, "simulated seconds (default: the scenario's)");
-  app.add_option("--sensors", sensor_set, "sensor set: paper | radarscenes (default: scenario's)");
+  app.add_option("--sensors", sensor_set,
+                 "sensor set of the sensors config: paper | radarscenes | ars408 (default: the "
+                 "scenario's)");
   app.add_option("--config", config_file, "scenario YAML (default: config/sim/<scenario>.yaml)");
   app.add_option("--sensors-config", sensors_config_file,
                  "sensor sets / radar model YAML (default: config/sim/sensors.yaml)");
@@ -55,21 +59,35 @@ int main(int argc, char** argv) {
     return fail(msg + " (see --help)");
   }
   if (duration_s < 0.0) return fail("--duration must be > 0");
-  if (!sensor_set.empty() && sensor_set != "paper" && sensor_set != "radarscenes") {
-    return fail("--sensors must be paper or radarscenes, not '" + sensor_set + "'");
-  }
 
   const auto t0 = std::chrono::steady_clock::now();
   const std::string config_dir = rdogm::sim::defaultConfigDir();
   if (config_file.empty()) {
-    if (scenario_name != "crossing_vehicle" && scenario_name != "crossing_pedestrian" &&
-        scenario_name != "urban") {
-      return fail("unknown scenario '" + scenario_name +
-                  "' (crossing_vehicle, crossing_pedestrian, urban, or --config FILE)");
+    const std::vector<std::string> known = rdogm::sim::shippedScenarios(config_dir);
+    if (std::find(known.begin(), known.end(), scenario_name) == known.end()) {
+      std::string list;
+      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+      return fail("unknown scenario '" + scenario_name + "' (" + list + ", or --config FILE)");
     }
     config_file = config_dir + "/sim/" + scenario_name + ".yaml";
   }
   if (sensors_config_file.empty()) sensors_config_file = config_dir + "/sim/sensors.yaml";
+  rdogm::sim::SensorsConfig sensors;
+  try {
+    sensors = rdogm::sim::loadSensorsConfig(sensors_config_file);
+  } catch (const std::exception& e) {
+    std::string msg = e.what();
+    for (char& c : msg) {
+      if (c == '\n') c = ' ';
+    }
+    return fail(msg);
+  }
+  if (!sensor_set.empty() && sensors.sensor_sets.count(sensor_set) == 0) {
+    std::string list;
+    for (const auto& [name, set] : sensors.sensor_sets) list += (list.empty() ? "" : ", ") + name;
+    return fail("--sensors: no sensor set '" + sensor_set + "' in " + sensors_config_file + " (" +
+                list + ")");
+  }
 
   const fs::path out = fs::absolute(fs::path(out_dir)).lexically_normal();
   const fs::path parent = out.parent_path();
@@ -98,7 +116,6 @@ int main(int argc, char** argv) {
       throw std::runtime_error(config_file + ": scenario is '" + scenario.name + "', not '" +
                                scenario_name + "'");
     }
-    const auto sensors = rdogm::sim::loadSensorsConfig(sensors_config_file);
     set_used = sensor_set.empty() ? scenario.sensor_set : sensor_set;
     fs::remove_all(tmp, ec);
     fs::create_directory(tmp, ec);

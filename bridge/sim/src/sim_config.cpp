@@ -4,6 +4,7 @@
 
 #include "rdogm/common/config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -273,5 +274,25 @@ ScenarioConfig loadScenarioConfig(const std::string& path) {
 }
 
 std::string defaultConfigDir() { return config::shippedConfigDir(RDOGM_CONFIG_DIR); }
+
+std::vector<std::string> shippedScenarios(const std::string& config_dir) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(fs::path(config_dir) / "sim", ec)) {
+    if (e.path().extension() != ".yaml") continue;
+    try {
+      const YAML::Node root = YAML::LoadFile(e.path().string());
+      const YAML::Node name = root.IsMap() ? root["scenario"] : YAML::Node();
+      if (name && name.IsScalar() && name.Scalar() == e.path().stem().string()) {
+        names.push_back(name.Scalar());
+      }
+    } catch (const YAML::Exception&) {
+      // Not a scenario file (or not YAML): not listed; naming it with --scenario reports why.
+    }
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
 
 }  // namespace rdogm::sim

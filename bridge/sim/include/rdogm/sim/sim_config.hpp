@@ -149,8 +149,12 @@ struct ScenarioConfig {
 /// Reads a scenario file. Throws std::runtime_error "FILE: key ...".
 ScenarioConfig loadScenarioConfig(const std::string& path);
 
-/// The config directory: $RDOGM_CONFIG_DIR, else <exe>/../../config when it holds sim/, else the
-/// source tree's config/ compiled in.
+/// The config directory (rdogm::config::shippedConfigDir): $RDOGM_CONFIG_DIR, else the source
+/// tree's config/ beside build/bin, else the one compiled in.
 std::string defaultConfigDir();
+
+/// The scenarios shipped in `config_dir`/sim: every <NAME>.yaml whose `scenario` key is NAME,
+/// sorted.
+std::vector<std::string> shippedScenarios(const std::string& config_dir);
 
 }  // namespace rdogm::sim
