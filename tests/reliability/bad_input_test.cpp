@@ -154,6 +154,8 @@ TEST_F(BadInput, UnknownOptionExits2WithOneLineForEveryExecutable) {
       {"dogm_eval", "--dataset", ds.string(), "--out", out, "--no-such-option"},
       {"dogm_recorder", "--dataset", ds.string(), "--sequence", "sequence_1", "--out", out,
        "--domain", d, "--no-such-option"},
+      {"dogm_convert", "--nuscenes", ds.string(), "--scene", "scene-0001", "--out", out,
+       "--no-such-option"},
   };
   for (const auto& c : cmds) {
     expectRefused(run(c), c[0], "--no-such-option", c[0]);
