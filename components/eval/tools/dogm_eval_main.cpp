@@ -13,6 +13,8 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <memory>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -226,9 +228,10 @@ class TempFolder {
   fs::path path_;
 };
 
-/// One sequence to evaluate and the dataset it is in.
+/// One sequence to evaluate and the dataset it is in; a nuScenes scene is converted to the
+/// RadarScenes layout (a temporary folder) only when its turn comes.
 struct EvalSource {
-  radarscenes::Dataset dataset;
+  std::optional<radarscenes::Dataset> dataset;  ///< empty: the nuScenes scene `sequence`
   std::string sequence;
 };
 
@@ -311,6 +314,7 @@ int run(const Options& opt) {
                         (opt.format.empty() && !dataset::nuScenesVersionDir(opt.dataset).empty());
   std::vector<EvalSource> sources;
   std::unique_ptr<TempFolder> converted;  // a nuScenes scene in the RadarScenes layout
+  dataset::NuScenesOptions nuscenes_options;
   std::vector<std::string> input_notes;
   if (nuscenes) {
     if (!opt.sequences.empty()) {
@@ -326,18 +330,10 @@ int run(const Options& opt) {
         throw InputError("--scene: no scene named '" + s + "' in " + opt.dataset);
       }
     }
+    nuscenes_options = nopts;
     converted = std::make_unique<TempFolder>();
     for (const std::string& scene_name : opt.scenes.empty() ? all : opt.scenes) {
-      dataset::NuScenesScene scene = dataset::NuScenesScene::open(opt.dataset, scene_name, nopts);
-      const fs::path dir = converted->path() / scene_name;
-      dataset::convertNuScenesScene(scene, dir.string(), opt.boxes_gt);
-      const std::string line = "nuScenes " + scene_name + " (" +
-                               (scene.sweeps() ? "sweeps, each radar at its native rate"
-                                               : "key frames only, each radar at about 2 Hz") +
-                               "): " + scene.stats().summary();
-      if (!opt.quiet) std::fprintf(stderr, "dogm_eval: %s\n", line.c_str());
-      input_notes.push_back(line + ".");
-      sources.push_back(EvalSource{radarscenes::Dataset::open(dir.string(), ropts), scene_name});
+      sources.push_back(EvalSource{std::nullopt, scene_name});
     }
   } else {
     if (!opt.scenes.empty()) {
@@ -414,8 +410,22 @@ int run(const Options& opt) {
   const auto wall0 = std::chrono::steady_clock::now();
 
   for (const EvalSource& source : sources) {
-    const radarscenes::Dataset& ds = source.dataset;
     const std::string& seq = source.sequence;
+    std::optional<radarscenes::Dataset> scene_dataset;
+    if (!source.dataset) {  // a nuScenes scene: written in the RadarScenes layout, read from there
+      dataset::NuScenesScene scene =
+          dataset::NuScenesScene::open(opt.dataset, seq, nuscenes_options);
+      const fs::path dir = converted->path() / seq;
+      dataset::convertNuScenesScene(scene, dir.string(), opt.boxes_gt);
+      const std::string line = "nuScenes " + seq + " (" +
+                               (scene.sweeps() ? "sweeps, each radar at its native rate"
+                                               : "key frames only, each radar at about 2 Hz") +
+                               "): " + scene.stats().summary();
+      if (!opt.quiet) std::fprintf(stderr, "dogm_eval: %s\n", line.c_str());
+      input_notes.push_back(line + ".");
+      scene_dataset.emplace(radarscenes::Dataset::open(dir.string(), ropts));
+    }
+    const radarscenes::Dataset& ds = source.dataset ? *source.dataset : *scene_dataset;
     radarscenes::SequenceReader reader = radarscenes::SequenceReader::open(ds, seq);
     const std::size_t total = reader.scanTimestamps().size();
     // Ground truth: objects_gt.csv where present.
@@ -586,6 +596,10 @@ int run(const Options& opt) {
           std::chrono::duration<double>(std::chrono::steady_clock::now() - seq_start).count();
       std::fprintf(stderr, "dogm_eval: %s done, %zu frames (%.0f frames/s); %s\n", seq.c_str(),
                    frames, el > 0 ? frames / el : 0.0, rs.summary().c_str());
+    }
+    if (scene_dataset) {  // the converted copy is not needed any more
+      std::error_code ec;
+      fs::remove_all(converted->path() / seq, ec);
     }
   }
   objects_out.flush();
