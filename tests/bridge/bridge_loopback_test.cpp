@@ -29,8 +29,10 @@ namespace {
 TEST(BridgeLoopback, EveryScanOfASimulatedSequenceArrivesInOrderAndIntact) {
   const fs::path dir = rdogm::test::makeTempDir("rdogm_bridge");
   const std::string bin = RDOGM_BIN_DIR;
-  ASSERT_EQ(std::system((bin + "/dogm_sim --scenario crossing_vehicle --sensors paper --duration 4 "
-                                "--out " + (dir / "ds").string() + " 2>/dev/null")
+  ASSERT_EQ(std::system((bin +
+                         "/dogm_sim --scenario crossing_vehicle --sensors paper --duration 4 "
+                         "--out " +
+                         (dir / "ds").string() + " 2>/dev/null")
                             .c_str()),
             0);
   // What the reader delivers in-process: the reference.
@@ -49,9 +51,10 @@ TEST(BridgeLoopback, EveryScanOfASimulatedSequenceArrivesInOrderAndIntact) {
   rdogm::dds::Reader<rdogm_msgs::msg::RadarScanPubSubType> scans(
       participant, rdogm::dds::topics::kRadarScan, rdogm::dds::topics::radarScanLosslessQos());
 
-  const pid_t pid = rdogm::test::spawnProcess({bin + "/dogm_bridge", "--dataset", (dir / "ds").string(), "--sequence",
-                           "sequence_1", "--rate", "0", "--domain", std::to_string(domain)},
-                          dir / "bridge.log");
+  const pid_t pid = rdogm::test::spawnProcess(
+      {bin + "/dogm_bridge", "--dataset", (dir / "ds").string(), "--sequence", "sequence_1",
+       "--rate", "0", "--domain", std::to_string(domain)},
+      dir / "bridge.log");
   ASSERT_GT(pid, 0);
   std::vector<rdogm::RadarScanData> got;
   rdogm_msgs::msg::RadarScan msg;
@@ -129,10 +132,10 @@ TEST(BridgeLoopback, EveryScanOfANuScenesSceneArrivesInOrder) {
 
 TEST(BridgeLoopback, MissingDatasetIsOneLineAndExitCodeTwo) {
   const fs::path dir = rdogm::test::makeTempDir("rdogm_bridge");
-  const pid_t pid = rdogm::test::spawnProcess({std::string(RDOGM_BIN_DIR) + "/dogm_bridge", "--dataset",
-                           (dir / "nope").string(), "--sequence", "sequence_1", "--domain",
-                           std::to_string(rdogm::test::testDomain())},
-                          dir / "err.log");
+  const pid_t pid = rdogm::test::spawnProcess(
+      {std::string(RDOGM_BIN_DIR) + "/dogm_bridge", "--dataset", (dir / "nope").string(),
+       "--sequence", "sequence_1", "--domain", std::to_string(rdogm::test::testDomain())},
+      dir / "err.log");
   EXPECT_EQ(rdogm::test::waitProcess(pid, std::chrono::seconds(30)), 2);
   std::ifstream in(dir / "err.log");
   std::string line, extra;
