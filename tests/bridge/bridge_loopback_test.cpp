@@ -26,6 +26,42 @@ namespace fs = std::filesystem;
 
 namespace {
 
+/// Starts dogm_bridge with `bridge_args` (after the executable; `--rate 0 --domain D` are added)
+/// against a lossless scan reader on `domain`, takes up to `count` scans (20 s without one ends it)
+/// and waits for the bridge to exit. Returns the scans; `exit_code` is the bridge's.
+std::vector<rdogm::RadarScanData> replayAndReceive(const std::vector<std::string>& bridge_args,
+                                                   int domain, const std::string& reader_name,
+                                                   std::size_t count, const fs::path& log,
+                                                   int& exit_code) {
+  rdogm::dds::ParticipantOptions o;
+  o.domain_id = domain;
+  o.name = reader_name;
+  rdogm::dds::Participant participant(o);
+  rdogm::dds::Reader<rdogm_msgs::msg::RadarScanPubSubType> scans(
+      participant, rdogm::dds::topics::kRadarScan, rdogm::dds::topics::radarScanLosslessQos());
+  std::vector<std::string> cmd{std::string(RDOGM_BIN_DIR) + "/dogm_bridge"};
+  cmd.insert(cmd.end(), bridge_args.begin(), bridge_args.end());
+  for (const std::string& a :
+       {std::string("--rate"), std::string("0"), std::string("--domain"), std::to_string(domain)}) {
+    cmd.push_back(a);
+  }
+  std::vector<rdogm::RadarScanData> got;
+  const pid_t pid = rdogm::test::spawnProcess(cmd, log);
+  EXPECT_GT(pid, 0);
+  if (pid <= 0) {
+    exit_code = -1;
+    return got;
+  }
+  rdogm_msgs::msg::RadarScan msg;
+  while (got.size() < count && scans.takeWait(msg, std::chrono::seconds(20))) {
+    rdogm::RadarScanData s;
+    EXPECT_EQ(rdogm::convert::fromMsg(msg, s), "");
+    got.push_back(s);
+  }
+  exit_code = rdogm::test::waitProcess(pid, std::chrono::seconds(60));
+  return got;
+}
+
 TEST(BridgeLoopback, EveryScanOfASimulatedSequenceArrivesInOrderAndIntact) {
   const fs::path dir = rdogm::test::makeTempDir("rdogm_bridge");
   const std::string bin = RDOGM_BIN_DIR;
@@ -43,28 +79,11 @@ TEST(BridgeLoopback, EveryScanOfASimulatedSequenceArrivesInOrderAndIntact) {
   while (reader.next(rec)) expected.push_back(rec.scan);
   ASSERT_GT(expected.size(), 100u);
 
-  const int domain = rdogm::test::testDomain();
-  rdogm::dds::ParticipantOptions o;
-  o.domain_id = domain;
-  o.name = "bridge_test_reader";
-  rdogm::dds::Participant participant(o);
-  rdogm::dds::Reader<rdogm_msgs::msg::RadarScanPubSubType> scans(
-      participant, rdogm::dds::topics::kRadarScan, rdogm::dds::topics::radarScanLosslessQos());
-
-  const pid_t pid = rdogm::test::spawnProcess(
-      {bin + "/dogm_bridge", "--dataset", (dir / "ds").string(), "--sequence", "sequence_1",
-       "--rate", "0", "--domain", std::to_string(domain)},
-      dir / "bridge.log");
-  ASSERT_GT(pid, 0);
-  std::vector<rdogm::RadarScanData> got;
-  rdogm_msgs::msg::RadarScan msg;
-  while (got.size() < expected.size() && scans.takeWait(msg, std::chrono::seconds(20))) {
-    rdogm::RadarScanData s;
-    ASSERT_EQ(rdogm::convert::fromMsg(msg, s), "");
-    got.push_back(s);
-  }
-  EXPECT_EQ(rdogm::test::waitProcess(pid, std::chrono::seconds(60)), 0)
-      << "dogm_bridge failed: " << rdogm::test::readFile(dir / "bridge.log");
+  int exit_code = 0;
+  const std::vector<rdogm::RadarScanData> got = replayAndReceive(
+      {"--dataset", (dir / "ds").string(), "--sequence", "sequence_1"}, rdogm::test::testDomain(),
+      "bridge_test_reader", expected.size(), dir / "bridge.log", exit_code);
+  EXPECT_EQ(exit_code, 0) << "dogm_bridge failed: " << rdogm::test::readFile(dir / "bridge.log");
 
   ASSERT_EQ(got.size(), expected.size()) << "scans lost";
   for (std::size_t i = 0; i < got.size(); ++i) {
@@ -84,7 +103,6 @@ TEST(BridgeLoopback, EveryScanOfASimulatedSequenceArrivesInOrderAndIntact) {
 
 TEST(BridgeLoopback, EveryScanOfANuScenesSceneArrivesInOrder) {
   const fs::path dir = rdogm::test::makeTempDir("rdogm_bridge");
-  const std::string bin = RDOGM_BIN_DIR;
   const rdogm::test::MiniNuScenes mini(true);  // key frames and sweeps of two radars
   mini.write(dir / "nuscenes");
   // What the nuScenes reader delivers in-process with the bridge's default options: the reference.
@@ -98,28 +116,12 @@ TEST(BridgeLoopback, EveryScanOfANuScenesSceneArrivesInOrder) {
   ASSERT_EQ(expected.size(), mini.scans().size());
 
   // A domain of its own: nothing left of the previous bridge run can reach this reader.
-  const int domain = rdogm::test::testDomain() + 1;
-  rdogm::dds::ParticipantOptions o;
-  o.domain_id = domain;
-  o.name = "bridge_nuscenes_test_reader";
-  rdogm::dds::Participant participant(o);
-  rdogm::dds::Reader<rdogm_msgs::msg::RadarScanPubSubType> scans(
-      participant, rdogm::dds::topics::kRadarScan, rdogm::dds::topics::radarScanLosslessQos());
-
-  const pid_t pid = rdogm::test::spawnProcess(
-      {bin + "/dogm_bridge", "--dataset", (dir / "nuscenes").string(), "--scene",
-       rdogm::test::kSceneName, "--rate", "0", "--domain", std::to_string(domain)},
-      dir / "bridge.log");
-  ASSERT_GT(pid, 0);
-  std::vector<rdogm::RadarScanData> got;
-  rdogm_msgs::msg::RadarScan msg;
-  while (got.size() < expected.size() && scans.takeWait(msg, std::chrono::seconds(20))) {
-    rdogm::RadarScanData s;
-    ASSERT_EQ(rdogm::convert::fromMsg(msg, s), "");
-    got.push_back(s);
-  }
-  EXPECT_EQ(rdogm::test::waitProcess(pid, std::chrono::seconds(60)), 0)
-      << "dogm_bridge failed: " << rdogm::test::readFile(dir / "bridge.log");
+  int exit_code = 0;
+  const std::vector<rdogm::RadarScanData> got = replayAndReceive(
+      {"--dataset", (dir / "nuscenes").string(), "--scene", rdogm::test::kSceneName},
+      rdogm::test::testDomain() + 1, "bridge_nuscenes_test_reader", expected.size(),
+      dir / "bridge.log", exit_code);
+  EXPECT_EQ(exit_code, 0) << "dogm_bridge failed: " << rdogm::test::readFile(dir / "bridge.log");
 
   ASSERT_EQ(got.size(), expected.size()) << "scans lost";
   for (std::size_t i = 0; i < got.size(); ++i) {

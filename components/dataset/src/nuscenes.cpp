@@ -13,6 +13,7 @@
 #include "json_util.hpp"
 #include "rdogm/common/config.hpp"
 #include "rdogm/common/frames.hpp"
+#include "rdogm/common/percentile.hpp"
 #include "rdogm/radarscenes/format_error.hpp"
 #include "rdogm/radarscenes/writer.hpp"
 
@@ -98,15 +99,6 @@ std::vector<double> numbers(const json& row, const std::string& key, std::size_t
 /// Yaw of a nuScenes quaternion [w, x, y, z].
 double yawOf(const std::vector<double>& q) {
   return rdogm::yawFromQuaternion(q[1], q[2], q[3], q[0]);
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double pos = p / 100.0 * static_cast<double>(v.size() - 1);
-  const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
 bool startsWith(const std::string& s, const std::string& prefix) {
@@ -276,9 +268,10 @@ struct NuScenesScene::Impl {
   std::vector<double> comp_diffs;
   NuScenesStats stats;
 
+  /// The agreement percentiles, computed when the statistics are read (not per scan).
   void finishStats() {
-    stats.comp_diff_median_mps = percentile(comp_diffs, 50.0);
-    stats.comp_diff_p95_mps = percentile(comp_diffs, 95.0);
+    stats.comp_diff_median_mps = percentileLinear(comp_diffs, 50.0);
+    stats.comp_diff_p95_mps = percentileLinear(comp_diffs, 95.0);
   }
 };
 
@@ -512,7 +505,10 @@ const std::vector<radarscenes::OdometrySample>& NuScenesScene::odometry() const 
   return impl_->odometry;
 }
 const std::vector<std::int64_t>& NuScenesScene::scanTimestamps() const { return impl_->timestamps; }
-const NuScenesStats& NuScenesScene::stats() const { return impl_->stats; }
+const NuScenesStats& NuScenesScene::stats() const {
+  impl_->finishStats();
+  return impl_->stats;
+}
 
 std::vector<NuScenesBox> NuScenesScene::movingBoxesAt(std::int64_t t) const {
   std::vector<NuScenesBox> out;
@@ -626,10 +622,8 @@ bool NuScenesScene::next(radarscenes::ScanRecord& out) {
     s.stats.detections += out.scan.detections.size();
     s.last_delivered_us = e.timestamp_us;
     s.delivered_any = true;
-    s.finishStats();
     return true;
   }
-  s.finishStats();
   return false;
 }
 

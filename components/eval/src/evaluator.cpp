@@ -14,16 +14,6 @@ double ratio(double num, double den) { return den > 0.0 ? num / den : 0.0; }
 
 }  // namespace
 
-double percentileLinear(std::vector<double> values, double q) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const double pos = std::clamp(q, 0.0, 100.0) / 100.0 * static_cast<double>(values.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, values.size() - 1);
-  const double frac = pos - static_cast<double>(lo);
-  return values[lo] + (values[hi] - values[lo]) * frac;
-}
-
 Evaluator::Evaluator(EvaluatorConfig config) : config_(std::move(config)), ap_(config_.ap) {
   const auto& th = config_.ap.thresholds_m;
   const auto it = std::find(th.begin(), th.end(), config_.operating_point_m);

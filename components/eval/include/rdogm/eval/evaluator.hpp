@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "rdogm/common/percentile.hpp"
 #include "rdogm/eval/center_distance_ap.hpp"
 #include "rdogm/eval/frame.hpp"
 #include "rdogm/eval/metrics.hpp"
@@ -50,7 +51,7 @@ class Evaluator {
   std::vector<double> cycle_ms_;
 };
 
-/// numpy.percentile(values, q) with linear interpolation (q in [0, 100]); 0 for no values.
-double percentileLinear(std::vector<double> values, double q);
+/// numpy.percentile(values, q) with linear interpolation (rdogm/common/percentile.hpp).
+using ::rdogm::percentileLinear;
 
 }  // namespace rdogm::eval
