@@ -292,18 +292,15 @@ TEST_F(Security, SecuredBridgeNodeAndExporterDeliverEveryGridToASecuredViewer) {
   EXPECT_EQ(numberAfter(log("node.log"), "stopped: "), published);
   EXPECT_EQ(stop(exporter), 0) << log("exporter.log");
   // Every grid reached the exporter over DDS; it integrated each one unless its queue dropped it
-  // (latest-wins when it is slower than the node). Its last status line (1 s period, written
-  // after the 15 s without grids above) has the final counts.
+  // (latest-wins when it is slower than the node). Its shutdown line, written after its reader
+  // is closed, has the final counts.
   const std::string exporter_log = log("exporter.log");
-  const std::regex status(R"(grids (\d+) received, (\d+) integrated, (\d+) dropped)");
-  std::smatch last;
-  for (auto it = std::sregex_iterator(exporter_log.begin(), exporter_log.end(), status);
-       it != std::sregex_iterator(); ++it)
-    last = *it;
-  ASSERT_FALSE(last.empty()) << exporter_log;
-  EXPECT_EQ(std::stoll(last[1]), published) << exporter_log;
-  EXPECT_EQ(numberAfter(exporter_log, "shutdown (signal 15): ") + std::stoll(last[3]), published)
-      << exporter_log;
+  const std::regex final_counts(
+      R"(shutdown \(signal 15\): (\d+) grids integrated, (\d+) received, (\d+) dropped)");
+  std::smatch counts;
+  ASSERT_TRUE(std::regex_search(exporter_log, counts, final_counts)) << exporter_log;
+  EXPECT_EQ(std::stoll(counts[2]), published) << exporter_log;
+  EXPECT_EQ(std::stoll(counts[1]) + std::stoll(counts[3]), published) << exporter_log;
   EXPECT_GT(fs::file_size(dir_ / "map.bt"), 0u);
   octomap_msgs::msg::Octomap map;
   EXPECT_TRUE(octomaps.takeWait(map, std::chrono::seconds(5)));

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdio>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <thread>
@@ -145,16 +146,33 @@ int main(int argc, char** argv) {
     popts.name = "dogm_bridge";
     popts.profiles_file = profiles;
     popts.security_dir = secure_dir;
-    rdogm::dds::Participant participant(popts);
-    rdogm::dds::Writer<rdogm_msgs::msg::RadarScanPubSubType> writer(
-        participant, rdogm::dds::topics::kRadarScan, rdogm::dds::topics::radarScanLosslessQos());
-    if (wait_readers > 0 &&
-        !writer.waitForMatch(wait_readers, std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                               std::chrono::duration<double>(match_timeout_s)))) {
-      return fail("no subscriber on " + std::string(rdogm::dds::topics::kRadarScan) + " within " +
-                  std::to_string(match_timeout_s) + " s (domain " +
-                  std::to_string(popts.domain_id) + ")");
+    using ScanWriter = rdogm::dds::Writer<rdogm_msgs::msg::RadarScanPubSubType>;
+    std::unique_ptr<rdogm::dds::Participant> participant;
+    std::unique_ptr<ScanWriter> writer_ptr;
+    const auto match_timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
+        std::chrono::duration<double>(match_timeout_s));
+    // With --secure a participant whose authentication handshake with a subscriber did not
+    // complete (Fast DDS 2.9 gives a handshake up after its last resend, and a loaded machine can
+    // miss them all) never matches it: one new participant, with a new handshake, is tried.
+    const int attempts = secure_dir.empty() ? 1 : 2;
+    for (int attempt = 1; attempt <= attempts; ++attempt) {
+      writer_ptr.reset();
+      participant = std::make_unique<rdogm::dds::Participant>(popts);
+      writer_ptr = std::make_unique<ScanWriter>(*participant, rdogm::dds::topics::kRadarScan,
+                                                rdogm::dds::topics::radarScanLosslessQos());
+      if (wait_readers <= 0 || writer_ptr->waitForMatch(wait_readers, match_timeout)) break;
+      if (attempt == attempts) {
+        return fail("no subscriber on " + std::string(rdogm::dds::topics::kRadarScan) + " within " +
+                    std::to_string(match_timeout_s) + " s (domain " +
+                    std::to_string(popts.domain_id) + ")");
+      }
+      if (rdogm::dds::shutdownRequested()) return 130;
+      std::fprintf(stderr,
+                   "dogm_bridge: no subscriber on %s within %g s with --secure; a new "
+                   "participant (new authentication handshake), waiting %g s more\n",
+                   rdogm::dds::topics::kRadarScan, match_timeout_s, match_timeout_s);
     }
+    ScanWriter& writer = *writer_ptr;
 
     std::fprintf(stderr, "dogm_bridge: %s: %zu scans, rate %g, domain %d\n", sequence.c_str(),
                  total, rate, popts.domain_id);

@@ -344,10 +344,12 @@ int main(int argc, char** argv) {
     publish();
     writer.waitForAcknowledgments(kAckTimeout);
     std::printf(
-        "[%s] shutdown (signal %d): %llu grids integrated, map %zu nodes, %.2f MB, "
-        "saved '%s' in %.3f s\n",
+        "[%s] shutdown (signal %d): %llu grids integrated, %llu received, %llu dropped; map "
+        "%zu nodes, %.2f MB, saved '%s' in %.3f s\n",
         kName, rdogm::dds::shutdownSignal(),
-        static_cast<unsigned long long>(grids_integrated.load()), builder->nodes(),
+        static_cast<unsigned long long>(grids_integrated.load()),
+        static_cast<unsigned long long>(grids_received.load()),
+        static_cast<unsigned long long>(queue.dropped()), builder->nodes(),
         static_cast<double>(last_bytes) / kBytesPerMb, opt.out.c_str(), last_save_s);
     std::fflush(stdout);
     if (!saved) return 1;
