@@ -45,6 +45,8 @@ dynablox:
   birth_max_speed_mps: 2.0  # speed bound of particles born in converted cells (slow objects: pedestrians)
   neighbour_static_cycles: 10 # Dynablox ever-free rule: a cell static this many cycles clears its neighbours' free history; 0 = off (docs/algorithm.md 9)
   neighbour_radius_cells: 5   # Chebyshev radius of that neighbourhood
+  neighbour_keeps_free_cycles: 0 # a free history this long survives the neighbour rule (0 = off)
+  implicit_free_counts: false # implicit free space (sector without a return) counts as free history; false: only free space in front of a return
 
 particles:
   max_particles: 200000              # hard cap of the pool (births beyond it are refused and counted)

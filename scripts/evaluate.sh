@@ -8,6 +8,10 @@
 #                                        seeds, simulation and filter, for a mean Table I; SEEDS=
 #                                        "" leaves it out)
 #   ASSEMBLE_ONLY=1 scripts/evaluate.sh OUT_DIR   (rewrite the document from existing runs)
+#   MATRIX_SEEDS="21 22 23" scripts/evaluate.sh   (default: the scenario matrix, scripts/matrix.sh, every
+#                                        scenario x sensor set x mode on these validation seeds, into
+#                                        OUT_DIR/matrix; MATRIX_SEEDS="" leaves it out; RESUME=1 keeps
+#                                        the matrix runs already there)
 #   NUSCENES=ROOT NUSCENES_SCENE=NAME scripts/evaluate.sh   (the real scene, both modes; default
 #                                        ../shared/data/nuscenes-scene-0916, scene-0916; left out
 #                                        where the folder is absent)
@@ -65,11 +69,18 @@ else
   echo "evaluate.sh: $nus not found: the nuScenes section is left out" >&2
   nus=""
 fi
+mseeds="${MATRIX_SEEDS-21 22 23}"
+matrix=""
+if [[ -n "$mseeds" ]]; then
+  echo "evaluate.sh: scenario matrix, seeds $mseeds" >&2
+  SEEDS="$mseeds" RDOGM_BIN="$bin" bash "$here/scripts/matrix.sh" "$out/matrix" >/dev/null
+  matrix="$out/matrix/matrix.md"
+fi
 rev="$(git -C "$here" rev-parse --short HEAD 2>/dev/null || echo unknown)"
 dirty="$(git -C "$here" status --porcelain -- components/dogm config 2>/dev/null | head -c1 | wc -c)"
-python3 - "$out" "$doc" "$rev" "$dirty" "$seed" "$seeds" "$nus" "$nus_scene" "$here" <<'PY'
+python3 - "$out" "$doc" "$rev" "$dirty" "$seed" "$seeds" "$nus" "$nus_scene" "$here" "$matrix" <<'PY'
 import json, sys, os, datetime, math
-out, doc, rev, dirty, seed, seeds, nus, nus_scene, here = sys.argv[1:10]
+out, doc, rev, dirty, seed, seeds, nus, nus_scene, here, matrix = sys.argv[1:11]
 seeds = seeds.split()
 S = ["crossing_vehicle", "crossing_pedestrian", "urban"]
 M = ["hsbof_rs", "radar_centric"]
@@ -333,6 +344,14 @@ def nuscenes_section():
     w("\nRendered frames: `OUT_DIR/nuscenes_radar_centric/frames/` (every 25th scan, 40 m around the ego).")
 if nus:
     nuscenes_section()
+if matrix:
+    w("\n## The scenario matrix (validation seeds, three sensor sets)\n")
+    w("`scripts/matrix.sh`: every shipped `dogm_sim` scenario (config/sim/*.yaml) with the paper's five radars "
+      "(`paper`), RadarScenes' four radars at 13 Hz (`radarscenes`) and five ARS 408-like radars at 13 Hz with "
+      "nuScenes' mountings (`ars408`), both modes, the shipped configs; simulation and filter seeds are validation "
+      "seeds (parameters are chosen on seed 11). Class-agnostic Table I, 2 m gate, as above. A scenario's text "
+      "(what moves, how fast, what stands around) is at the top of its YAML file.\n")
+    w(open(matrix).read().rstrip("\n"))
 w("\n## Reproduce\n\n```\ncmake -S . -B build -DCMAKE_BUILD_TYPE=Release && cmake --build build -j2 --target dogm_sim dogm_eval\nscripts/evaluate.sh out/evaluation\n```\n")
 open(doc, "w").write("\n".join(L) + "\n")
 print(f"evaluate.sh: wrote {doc}", file=sys.stderr)

@@ -8,6 +8,8 @@
 #   SEEDS="21 22 23" SENSORS="paper ars408" SCENARIOS="slow_pedestrian drive_by" MODES=radar_centric \
 #     scripts/matrix.sh out/m                     (defaults: seed 21, every set, every scenario, both modes)
 #   EVAL_ARGS="--config my_dogm.yaml" scripts/matrix.sh   (extra dogm_eval arguments, e.g. a variant)
+#   RESUME=1 scripts/matrix.sh OUT_DIR          (keep the runs already in OUT_DIR, run the others)
+#   ASSEMBLE_ONLY=1 scripts/matrix.sh OUT_DIR   (only the table, from the runs in OUT_DIR)
 # Two runs at a time (RDOGM_JOBS, default 2).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -39,9 +41,13 @@ print(" ".join(sets))' "$cfg/sim/sensors.yaml")}"
 mkdir -p "$out"
 # One job per (scenario, set, seed): simulate, then evaluate each mode.
 run_one() {
-  local sc="$1" set="$2" seed="$3" data="$out/data/${1}_${2}_${3}"
-  "$bin/dogm_sim" --scenario "$sc" --sensors "$set" --seed "$seed" --out "$data" >/dev/null
+  local sc="$1" set="$2" seed="$3" data="$out/data/${1}_${2}_${3}" todo=()
   for m in $modes; do
+    [[ -n "${RESUME:-}" && -f "$out/${sc}_${set}_${m}_${seed}/metrics.json" ]] || todo+=("$m")
+  done
+  [[ ${#todo[@]} -eq 0 ]] && return 0
+  "$bin/dogm_sim" --scenario "$sc" --sensors "$set" --seed "$seed" --out "$data" >/dev/null
+  for m in "${todo[@]}"; do
     # shellcheck disable=SC2086
     "$bin/dogm_eval" --dataset "$data" --mode "$m" --seed "$seed" --out "$out/${sc}_${set}_${m}_${seed}" \
       --quiet ${EVAL_ARGS:-}
@@ -49,6 +55,7 @@ run_one() {
 }
 running=0
 for sc in $SCENARIOS; do
+  [[ -n "${ASSEMBLE_ONLY:-}" ]] && break
   for set in $SENSORS; do
     for seed in $seeds; do
       echo "matrix.sh: $sc / $set / seed $seed" >&2

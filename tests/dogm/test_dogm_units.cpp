@@ -696,9 +696,18 @@ TEST(FalseStaticDetector, LongStaticCellClearsTheFreeHistoryOfItsNeighboursOnly)
   const DynabloxParams p = DogmParams::fromYamlFile(RDOGM_CONFIG_DIR "/dogm.yaml").dynablox;
   ASSERT_EQ(p.neighbour_static_cycles, 10);
   ASSERT_EQ(p.neighbour_radius_cells, 5);
-  for (const bool rule_on : {true, false}) {
+  ASSERT_EQ(p.neighbour_keeps_free_cycles, 0);
+  // neighbour_keeps_free_cycles 24 changes nothing here: next to a structure that stands
+  // throughout, a free history is cleared before it is that long.
+  struct Variant {
+    bool rule_on;
+    int keep;
+  };
+  for (const Variant v : {Variant{true, 0}, Variant{false, 0}, Variant{true, 24}}) {
+    const bool cleared = v.rule_on;
     DynabloxParams q = p;
-    if (!rule_on) q.neighbour_static_cycles = 0;
+    if (!v.rule_on) q.neighbour_static_cycles = 0;
+    q.neighbour_keeps_free_cycles = v.keep;
     FalseStaticDetector fsd(q);
     CellGrid g;
     g.resize(12, 3);
@@ -720,9 +729,38 @@ TEST(FalseStaticDetector, LongStaticCellClearsTheFreeHistoryOfItsNeighboursOnly)
       far_conv += fsd.observe(g, far);
     }
     EXPECT_EQ(wall_conv, 0);
-    EXPECT_EQ(far_conv, 6) << "static observations 5..10 (> T_static = 4), rule on: " << rule_on;
-    EXPECT_EQ(near_conv, rule_on ? 0 : 6) << "rule on: " << rule_on;
+    EXPECT_EQ(far_conv, 6) << "static observations 5..10 (> T_static = 4), rule on: " << v.rule_on
+                           << ", keep " << v.keep;
+    EXPECT_EQ(near_conv, cleared ? 0 : 6) << "rule on: " << v.rule_on << ", keep " << v.keep;
     EXPECT_EQ(g.argmax(far), kD);
+  }
+}
+
+TEST(FalseStaticDetector, NeighbourRuleKeepsALongFreeHistoryWhenConfigured) {
+  // A slow walker: the road ahead of it (cell 2) has been free for 30 observations when the
+  // walker's footprint (cell 0, 0.4 m away) has been static for 10 and more; then the walker
+  // reaches cell 2. With the rule as shipped the footprint clears cell 2's history and the
+  // walker is never converted there; neighbour_keeps_free_cycles 24 keeps it.
+  for (const int keep : {0, 24}) {
+    DynabloxParams p = DogmParams::fromYamlFile(RDOGM_CONFIG_DIR "/dogm.yaml").dynablox;
+    p.neighbour_keeps_free_cycles = keep;
+    FalseStaticDetector fsd(p);
+    CellGrid g;
+    g.resize(3, 1);
+    for (int i = 0; i < 30; ++i) {
+      setCell(g, 2, 0.02f, 0.98f, 0.0f, 0.0f);
+      fsd.observe(g, 2);
+    }
+    for (int i = 0; i < 15; ++i) {  // the footprint: static, never free before (not converted)
+      setCell(g, 0, 0.2f, 0.1f, 0.7f, 0.0f);
+      EXPECT_FALSE(fsd.observe(g, 0));
+    }
+    int conversions = 0;
+    for (int i = 0; i < 6; ++i) {
+      setCell(g, 2, 0.2f, 0.1f, 0.7f, 0.0f);
+      conversions += fsd.observe(g, 2);
+    }
+    EXPECT_EQ(conversions, keep == 0 ? 0 : 2) << "keep " << keep;
   }
 }
 
@@ -799,6 +837,45 @@ TEST_F(IsmFixture, RadarFovIsmGivesImplicitFreeSpaceItsWeightAndExplicitFreeSpac
   EXPECT_EQ(classAt(10.1, 10.1), static_cast<int>(MeasClass::kFree));
   EXPECT_FLOAT_EQ(weightAt(10.1, 10.1), 0.25f);  // 45 deg off: no return in that sector
   EXPECT_FLOAT_EQ(weightAt(20.1, 0.1), 1.0f);    // occupied footprint
+  auto implicitAt = [&](double x, double y) {
+    const int c = geom.cellIndex(x, y);
+    for (std::size_t k = 0; k < meas.size(); ++k) {
+      if (meas.cell[k] == c) return static_cast<int>(meas.implicit[k]);
+    }
+    return -1;
+  };
+  EXPECT_EQ(implicitAt(10.1, 0.1), 0);
+  EXPECT_EQ(implicitAt(10.1, 10.1), 1);
+  EXPECT_EQ(implicitAt(20.1, 0.1), 0);
+}
+
+TEST(FalseStaticDetector, ImplicitFreeSpaceIsNoFreeHistoryUnlessConfigured) {
+  // A target the radar missed for a while (its sector had no return, so it was implicit free
+  // space) and then saw: with the repository value it keeps being static, with
+  // implicit_free_counts it would be converted like an object that appeared in measured free space.
+  for (const bool counts : {false, true}) {
+    DynabloxParams p = DogmParams::defaults().dynablox;
+    EXPECT_FALSE(p.implicit_free_counts);
+    p.implicit_free_counts = counts;
+    FalseStaticDetector fsd(p);
+    CellGrid g;
+    g.resize(2, 1);
+    int conversions_implicit = 0, conversions_explicit = 0;
+    for (int i = 0; i <= p.t_free_cycles + 1; ++i) {
+      setCell(g, 0, 0.02f, 0.98f, 0.0f, 0.0f);
+      setCell(g, 1, 0.02f, 0.98f, 0.0f, 0.0f);
+      conversions_implicit += fsd.observe(g, 0, /*implicit_free=*/true);
+      conversions_explicit += fsd.observe(g, 1, /*implicit_free=*/false);
+    }
+    for (int i = 0; i <= p.t_static_cycles + 1; ++i) {
+      setCell(g, 0, 0.1f, 0.1f, 0.7f, 0.1f);
+      setCell(g, 1, 0.1f, 0.1f, 0.7f, 0.1f);
+      conversions_implicit += fsd.observe(g, 0);
+      conversions_explicit += fsd.observe(g, 1);
+    }
+    EXPECT_EQ(conversions_explicit, 2) << counts;  // cycles T_static + 1 and T_static + 2
+    EXPECT_EQ(conversions_implicit, counts ? 2 : 0) << counts;
+  }
 }
 
 TEST(Config, DefaultsAreThePaperValues) {

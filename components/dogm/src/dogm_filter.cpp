@@ -603,7 +603,8 @@ void DogmFilter::stateStep(std::int64_t t_us, double vr_std_mps, UpdateResult& r
       pf[c] = s.pf[i];
       ps[c] = s.ps[i];
       pd[c] = s.pd[i];
-      if (dynablox && meas_.cls[k] != MeasClass::kUnknown && dynablox_.observe(cells_, c)) {
+      if (dynablox && meas_.cls[k] != MeasClass::kUnknown &&
+          dynablox_.observe(cells_, c, meas_.implicit[k] != 0)) {
         ++converted;
         converted_.push_back(c);
       }

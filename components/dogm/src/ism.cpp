@@ -335,11 +335,12 @@ void RadarFovIsm::compute(const GridGeometry& geom, const SensorPose& pose,
     const CellHits& e = hits_[cell];
     const bool stamped = e.stamp == scan_id_;
     if (r < free_range_[b]) {
-      const float wgt = covered_[b] ? 1.0f : implicit_w;
+      const bool implicit = !covered_[b];
+      const float wgt = implicit ? implicit_w : 1.0f;
       if (stamped && e.near_det >= 0) {
-        out.push(cell, MeasClass::kFree, e.near_det, e.near_d, wgt);
+        out.push(cell, MeasClass::kFree, e.near_det, e.near_d, wgt, implicit);
       } else {
-        out.push(cell, MeasClass::kFree, -1, inf, wgt);
+        out.push(cell, MeasClass::kFree, -1, inf, wgt, implicit);
       }
       return;
     }

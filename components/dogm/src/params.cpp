@@ -145,6 +145,8 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root, const config::Source& so
     m.get("birth_max_speed_mps", p.dynablox.birth_max_speed_mps);
     m.get("neighbour_static_cycles", p.dynablox.neighbour_static_cycles);
     m.get("neighbour_radius_cells", p.dynablox.neighbour_radius_cells);
+    m.get("implicit_free_counts", p.dynablox.implicit_free_counts);
+    m.get("neighbour_keeps_free_cycles", p.dynablox.neighbour_keeps_free_cycles);
     m.finish();
   }
   {
@@ -257,6 +259,9 @@ void DogmParams::validate() const {
   requireRange("dynablox.birth_max_speed_mps", dynablox.birth_max_speed_mps, 0.0, 1000.0, true);
   if (dynablox.neighbour_static_cycles < 0 || dynablox.neighbour_static_cycles > 255) {
     fail("dynablox.neighbour_static_cycles", "must be in [0, 255] (0 = off)");
+  }
+  if (dynablox.neighbour_keeps_free_cycles < 0 || dynablox.neighbour_keeps_free_cycles > 255) {
+    fail("dynablox.neighbour_keeps_free_cycles", "must be in [0, 255] (0 = off)");
   }
   if (dynablox.neighbour_radius_cells < 1 || dynablox.neighbour_radius_cells > 10) {
     fail("dynablox.neighbour_radius_cells", "must be in [1, 10]");

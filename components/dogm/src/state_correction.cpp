@@ -44,7 +44,7 @@ std::size_t StateCorrection::apply(MeasurementGrid& meas, const ParticleSet& par
   return changed;
 }
 
-bool FalseStaticDetector::observe(CellGrid& g, int c) const {
+bool FalseStaticDetector::observe(CellGrid& g, int c, bool implicit_free) const {
   const int cls = g.argmax(c);
   auto inc = [](std::uint8_t& v) {
     if (v < 255) ++v;
@@ -54,7 +54,7 @@ bool FalseStaticDetector::observe(CellGrid& g, int c) const {
   // that the object has left.
   const bool latched = g.static_run[c] > t_static && g.free_before[c] > p_.t_free_cycles;
   if (cls == kF) {
-    if (g.p_free[c] >= p_.free_confidence) {
+    if (g.p_free[c] >= p_.free_confidence && (!implicit_free || p_.implicit_free_counts)) {
       inc(g.free_run[c]);
       g.static_run[c] = 0;
     } else if (!latched) {
@@ -97,10 +97,20 @@ void FalseStaticDetector::clearNeighbourFreeHistory(CellGrid& g, int c) const {
   const int r0 = std::max(0, row - r), r1 = std::min(h - 1, row + r);
   const int c0 = std::max(0, col - r), c1 = std::min(w - 1, col + r);
   const int len = c1 - c0 + 1;
+  const int keep = p_.neighbour_keeps_free_cycles;
   for (int y = r0; y <= r1; ++y) {
     const std::size_t row = static_cast<std::size_t>(y) * w + c0;
-    zeroBytes(g.free_run.data() + row, len);
-    zeroBytes(g.free_before.data() + row, len);
+    if (keep <= 0) {
+      zeroBytes(g.free_run.data() + row, len);
+      zeroBytes(g.free_before.data() + row, len);
+      continue;
+    }
+    std::uint8_t* fr = g.free_run.data() + row;
+    std::uint8_t* fb = g.free_before.data() + row;
+    for (int i = 0; i < len; ++i) {
+      fr[i] = fr[i] >= keep ? fr[i] : 0;
+      fb[i] = fb[i] >= keep ? fb[i] : 0;
+    }
   }
 }
 
@@ -109,7 +119,7 @@ std::size_t FalseStaticDetector::apply(const MeasurementGrid& meas, CellGrid& gr
   std::size_t n = 0;
   for (std::size_t k = 0; k < meas.size(); ++k) {
     if (meas.cls[k] == MeasClass::kUnknown) continue;  // only cells the scan observed
-    if (observe(grid, meas.cell[k])) {
+    if (observe(grid, meas.cell[k], meas.implicit[k] != 0)) {
       ++n;
       if (converted) converted->push_back(meas.cell[k]);
     }

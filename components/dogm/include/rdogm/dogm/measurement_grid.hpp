@@ -20,6 +20,8 @@ struct MeasurementGrid {
   /// Strength of the ISM's evidence for this cell in [0, 1]: 1, or ism.implicit_free_weight for
   /// implicit free space (a sector without any return).
   std::vector<float> weight;
+  /// 1 for implicit free space (a free cell of a sector without any return), else 0.
+  std::vector<std::uint8_t> implicit;
   // Measurement masses after eqs. 6-12 (and 14): [unknown, free, static, dynamic], sum 1.
   std::vector<float> m_u, m_f, m_s, m_d;
 
@@ -33,12 +35,14 @@ struct MeasurementGrid {
     det.resize(n);
     dist_m.resize(n);
     weight.resize(n);
+    implicit.resize(n);
     m_u.resize(n);
     m_f.resize(n);
     m_s.resize(n);
     m_d.resize(n);
   }
-  void push(std::int32_t c, MeasClass k, std::int32_t d, float dist, float w = 1.0f) {
+  void push(std::int32_t c, MeasClass k, std::int32_t d, float dist, float w = 1.0f,
+            bool implicit_free = false) {
     if (size_ == cell.size()) reserve(size_ < 1024 ? 1024 : 2 * size_);
     const std::size_t i = size_++;
     cell[i] = c;
@@ -46,6 +50,7 @@ struct MeasurementGrid {
     det[i] = d;
     dist_m[i] = dist;
     weight[i] = w;
+    implicit[i] = implicit_free ? 1 : 0;
     m_u[i] = 1.0f;
     m_f[i] = 0.0f;
     m_s[i] = 0.0f;

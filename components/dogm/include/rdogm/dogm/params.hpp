@@ -79,6 +79,13 @@ struct DynabloxParams {
   /// 0 = off (the paper's rule as printed).
   int neighbour_static_cycles = 10;
   int neighbour_radius_cells = 5;  ///< Chebyshev radius of that neighbourhood
+  /// A free history of at least this many cycles survives that rule: space observed free that
+  /// long is road, not the flickering edge of a structure (0 = every history is cleared).
+  int neighbour_keeps_free_cycles = 0;
+  /// Whether implicit free space (a sector without any return, Prophet [22]) counts as
+  /// high-confidence free history. false: only free space in front of a return does; a radar that
+  /// missed a target says nothing about whether the target was there before.
+  bool implicit_free_counts = false;
 };
 
 struct ParticleParams {

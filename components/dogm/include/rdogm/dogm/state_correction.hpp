@@ -37,9 +37,10 @@ class StateCorrection {
 class FalseStaticDetector {
  public:
   explicit FalseStaticDetector(const DynabloxParams& p) : p_(p) {}
-  /// One observed cycle of cell c after the grid update. Returns true when the cell's static
-  /// probability was turned into dynamic probability.
-  bool observe(CellGrid& grid, int c) const;
+  /// One observed cycle of cell c after the grid update; `implicit_free`: the scan's evidence for
+  /// the cell was implicit free space (no return in its sector). Returns true when the cell's
+  /// static probability was turned into dynamic probability.
+  bool observe(CellGrid& grid, int c, bool implicit_free = false) const;
   /// observe() (which DogmFilter::stateStep calls per observed cell) for every cell of the
   /// measurement grid; returns the number of converted cells and
   /// appends them to `converted` when given.
