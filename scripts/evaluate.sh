@@ -234,8 +234,8 @@ w(f"- **Crossing vehicle** reaches recall {100*cv['table1']['recall']:.1f} % (ta
   "tangential velocity of a least-squares fit of the scan's neighbouring range rates (docs/algorithm.md 11: "
   "v_r = u · v over azimuths), so young tracks are close enough for a 0.3 s proof; only cells near recent "
   "occupied measurements are clustered; and a young track is proven earlier by the radar's own evidence, 12 "
-  "frames whose cluster held a detection with |v_r| ≥ 1 m/s (docs/objects.md step 6). Six seeds "
-  "(`SEEDS='1 2 3 4 5 6' scripts/evaluate.sh`): recall 0.947, precision 0.893, Δv 0.44 m/s. "
+  "frames whose cluster held a detection with |v_r| ≥ 1 m/s (docs/objects.md step 6). Over several seeds "
+  "and sensor sets: the seed table above and the scenario matrix below. "
   "Still missed: the first ≈ 0.3 s of every track (cells turning dynamic, births, the Doppler frames), and in "
   "some seeds a track re-opened later (a new track is unproven again). Single-seed results move by a few "
   "points with bit-level changes of the arithmetic (see the three-seed table), so differences below ≈ 0.05 are not "
@@ -352,6 +352,13 @@ if matrix:
       "seeds (parameters are chosen on seed 11). Class-agnostic Table I, 2 m gate, as above. A scenario's text "
       "(what moves, how fast, what stands around) is at the top of its YAML file.\n")
     w(open(matrix).read().rstrip("\n"))
+    w("\nThe slow pedestrian (range rate below the 0.5 m/s threshold all along) and the pedestrian stepping out "
+      "between parked cars are left to Radar-Dynablox, whose neighbour rule erases the free history a slow "
+      "walker needs: docs/algorithm.md choice 9 has the mechanism, the switch that finds them "
+      "(`dynablox.neighbour_keeps_free_cycles`) and what it costs the drive-by scene. The crossing pedestrian "
+      "with the ARS 408 set is seen by the front radar only, "
+      "about a third of the detections of the paper's set. HSBOF-RS here is the project's reading of the "
+      "baseline (docs/algorithm.md, Modes), not yet the published method.")
 w("\n## Reproduce\n\n```\ncmake -S . -B build -DCMAKE_BUILD_TYPE=Release && cmake --build build -j2 --target dogm_sim dogm_eval\nscripts/evaluate.sh out/evaluation\n```\n")
 open(doc, "w").write("\n".join(L) + "\n")
 print(f"evaluate.sh: wrote {doc}", file=sys.stderr)
