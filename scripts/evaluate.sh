@@ -355,7 +355,9 @@ if matrix:
     w("\nThe slow pedestrian (range rate below the 0.5 m/s threshold all along) and the pedestrian stepping out "
       "between parked cars are left to Radar-Dynablox, whose neighbour rule erases the free history a slow "
       "walker needs: docs/algorithm.md choice 9 has the mechanism, the switch that finds them "
-      "(`dynablox.neighbour_keeps_free_cycles`) and what it costs the drive-by scene. The crossing pedestrian "
+      "(`dynablox.neighbour_keeps_free_cycles`) and what it costs the drive-by scene. In the stop-and-go scene "
+      "the objects are ground truth only once they move; the cells they stood on were static, never free, so "
+      "their range rate and the free road ahead of them are what turn them dynamic. The crossing pedestrian "
       "with the ARS 408 set is seen by the front radar only, "
       "about a third of the detections of the paper's set. HSBOF-RS here is the project's reading of the "
       "baseline (docs/algorithm.md, Modes), not yet the published method.")

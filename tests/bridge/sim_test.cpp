@@ -178,13 +178,13 @@ TEST(DogmSim, CyclistDiagonalReadsBackConsistently) { checkConsistency("cyclist_
 TEST(DogmSim, BusCrossingReadsBackConsistently) { checkConsistency("bus_crossing"); }
 TEST(DogmSim, DriveByReadsBackConsistently) { checkConsistency("drive_by"); }
 TEST(DogmSim, EgoTurningReadsBackConsistently) { checkConsistency("ego_turning"); }
+TEST(DogmSim, StopAndGoReadsBackConsistently) { checkConsistency("stop_and_go"); }
 
 TEST(DogmSim, EveryShippedScenarioRunsWithEverySensorSet) {
   const std::vector<std::string> names = rdogm::sim::shippedScenarios(RDOGM_CONFIG_DIR);
   const std::vector<std::string> expected{
-      "bus_crossing", "crossing_pedestrian", "crossing_vehicle",        "cyclist_diagonal",
-      "drive_by",     "ego_turning",         "pedestrian_stepping_out", "slow_pedestrian",
-      "urban"};
+      "bus_crossing", "crossing_pedestrian",     "crossing_vehicle", "cyclist_diagonal", "drive_by",
+      "ego_turning",  "pedestrian_stepping_out", "slow_pedestrian",  "stop_and_go",      "urban"};
   EXPECT_EQ(names, expected);
   const std::map<std::string, std::size_t> sensors_of{
       {"paper", 5}, {"radarscenes", 4}, {"ars408", 5}};
@@ -225,6 +225,41 @@ TEST(DogmSim, SlowPedestrianStaysBelowTheRangeRateThresholdForEveryRadar) {
   EXPECT_GT(rows, 1000u);
   EXPECT_LT(max_radial, 0.35);
   EXPECT_GT(max_radial, 0.2);  // not a standing pedestrian either
+}
+
+TEST(DogmSim, StopAndGoObjectsAreStaticWhileTheyStandThenMoveAtTheirSpeed) {
+  // config/sim/stop_and_go.yaml: the car stands until 3 s, the pedestrian until 5 s. While they
+  // stand there is no ground truth and their points are static (label 11, no track, compensated
+  // range rate about 0); then each has a ground-truth row per scan at its speed.
+  const Loaded& l = dataset("stop_and_go");
+  const std::int64_t t0 = l.scans.front().scan.timestamp_us;
+  std::map<int, std::int64_t> first_gt_us;  // label -> first ground-truth time
+  for (const auto& g : l.gt) {
+    if (!first_gt_us.count(g.label_id)) first_gt_us[g.label_id] = g.timestamp_us;
+    EXPECT_NEAR(std::hypot(g.vx_seq_mps, g.vy_seq_mps), g.label_id == 0 ? 5.0 : 1.3, 1e-6);
+  }
+  ASSERT_EQ(first_gt_us.size(), 2u);
+  EXPECT_NEAR((first_gt_us.at(0) - t0) * 1e-6, 3.0, 0.06);  // the car, from 3 s
+  EXPECT_NEAR((first_gt_us.at(7) - t0) * 1e-6, 5.0, 0.06);  // the pedestrian, from 5 s
+  // Before 3 s the car's outline (x 17.1..18.9 m, y -10.25..-5.75 m ahead of the ego) gives static
+  // points only.
+  std::size_t car_static = 0, labelled_before = 0;
+  for (const auto& rec : l.scans) {
+    const bool standing = rec.scan.timestamp_us - t0 < 2900000;
+    for (std::size_t i = 0; i < rec.labels.size(); ++i) {
+      const auto& d = rec.scan.detections[i];
+      if (!standing) continue;
+      labelled_before += rec.labels[i].label_id == 0 || rec.labels[i].label_id == 7;
+      if (d.x_m > 16.5 && d.x_m < 19.5 && d.y_m > -10.8 && d.y_m < -5.2 &&
+          rec.labels[i].label_id == rdogm::kStaticLabelId) {
+        EXPECT_TRUE(rec.labels[i].track_id.empty());
+        EXPECT_LT(std::fabs(d.range_rate_compensated_mps), 1.0);
+        ++car_static;
+      }
+    }
+  }
+  EXPECT_EQ(labelled_before, 0u);
+  EXPECT_GT(car_static, 100u);
 }
 
 TEST(DogmSim, CrossingCarDrivesAt30KmhAndReadsZeroWhenPerpendicular) {

@@ -181,7 +181,8 @@ std::vector<radarscenes::RadarRow> RadarModel::scan(const SimSensor& sensor, con
                          (v.target->track_id.empty() ? 0.0 : spread * hx);
       const double pvy = ts.vy_mps + ts.yaw_rate_rps * (px - ts.box.cx_m) +
                          (v.target->track_id.empty() ? 0.0 : spread * hy);
-      measure(az, range, pvx, pvy, rcs, v.target->track_id, p.label_id);
+      measure(az, range, pvx, pvy, rcs, v.target->track_id,
+              v.target->label_id >= 0 ? v.target->label_id : p.label_id);
     }
   }
 

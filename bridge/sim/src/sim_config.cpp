@@ -184,6 +184,7 @@ ScenarioConfig loadScenarioConfig(const std::string& path) {
     o.yaw_rate_rps = yaw_rate_deg_s * kDegToRad;
     n.get("start_s", o.start_s);
     n.get("end_s", o.end_s);
+    n.get("moves_from_s", o.moves_from_s);
     n.finish();
     c.objects.push_back(o);
   }

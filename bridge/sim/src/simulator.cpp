@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "rdogm/common/types.hpp"
 #include "rdogm/radarscenes/geometry.hpp"
 #include "rdogm/radarscenes/objects_gt.hpp"
 #include "rdogm/radarscenes/writer.hpp"
@@ -100,6 +101,11 @@ SimSummary simulateDataset(const ScenarioConfig& scenario, const SensorsConfig& 
       Target t;
       t.state = o.stateAt(t_s);
       t.profile = &o.profile;
+      if (o.standingAt(t_s)) {  // stop-and-go: static until it moves (nuScenes' "stopped")
+        t.label_id = rdogm::kStaticLabelId;
+        targets.push_back(t);
+        continue;
+      }
       t.track_id = o.track_id;
       targets.push_back(t);
       rs::GtObject g;

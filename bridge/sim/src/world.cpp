@@ -9,8 +9,13 @@ namespace rdogm::sim {
 
 namespace rs = rdogm::radarscenes;
 
-TargetState MovingObject::stateAt(double t_s) const {
+TargetState MovingObject::stateAt(double t_abs_s) const {
   TargetState s;
+  if (standingAt(t_abs_s)) {
+    s.box = {pose0.x_m, pose0.y_m, rdogm::wrapPi(pose0.yaw_rad), length_m, width_m};
+    return s;
+  }
+  const double t_s = t_abs_s - moves_from_s;  // time in motion
   const double h = pose0.yaw_rad + yaw_rate_rps * t_s;
   if (std::fabs(yaw_rate_rps) < 1e-9) {
     s.box.cx_m = pose0.x_m + speed_mps * t_s * std::cos(pose0.yaw_rad);
@@ -115,6 +120,7 @@ void addMoving(World& w, const ScenarioConfig& sc, const SensorsConfig& cfg, con
   o.yaw_rate_rps = s.yaw_rate_rps;
   o.start_s = s.start_s;
   o.end_s = s.end_s;
+  o.moves_from_s = s.moves_from_s;
   o.length_m = o.profile.length_m;
   o.width_m = o.profile.width_m;
   w.moving.push_back(o);

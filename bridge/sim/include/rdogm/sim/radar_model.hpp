@@ -17,6 +17,7 @@ struct Target {
   TargetState state;
   const ObjectProfile* profile = nullptr;
   std::string track_id;  ///< "" for static structure
+  int label_id = -1;     ///< label of its points; -1 = the profile's
 };
 
 /// Per scan: reflection points sampled in azimuth over each target's sensor-facing outline (more

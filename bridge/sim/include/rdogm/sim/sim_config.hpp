@@ -88,6 +88,9 @@ struct ObjectSpec {
   double yaw_rate_rps = 0.0;
   double start_s = 0.0;  ///< present from
   double end_s = 1e9;    ///< present until
+  /// Stands (static: no ground-truth row, its points labelled static) until this time, then
+  /// moves from its pose; 0 = moves from the start.
+  double moves_from_s = 0.0;
 };
 
 /// A static box (parked car, pole, wall piece) in the ego start frame.

@@ -27,7 +27,9 @@ struct TargetState {
   double yaw_rate_rps = 0.0;
 };
 
-/// A moving object: constant speed and turn rate from its pose at t = 0 (world frame).
+/// A moving object: constant speed and turn rate from its pose at t = moves_from_s (world frame);
+/// before that it stands at that pose (stop-and-go: it is static then, as in nuScenes' ground
+/// truth).
 struct MovingObject {
   ObjectProfile profile;
   std::string track_id;
@@ -36,10 +38,12 @@ struct MovingObject {
   double yaw_rate_rps = 0.0;
   double start_s = 0.0;
   double end_s = 1e9;
+  double moves_from_s = 0.0;
   double length_m = 0.0;
   double width_m = 0.0;
 
   bool activeAt(double t_s) const { return t_s >= start_s && t_s <= end_s; }
+  bool standingAt(double t_s) const { return t_s < moves_from_s; }
   TargetState stateAt(double t_s) const;
 };
 
