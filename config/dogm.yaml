@@ -85,3 +85,8 @@ time:
 
 compute:
   threads: 1                     # 2: the prediction runs on a second thread beside the ISM (same results; dogm_node / dogm_eval --threads)
+
+output:                          # dogm_node's publication cadence in scan time (dogm_eval scores every scan; docs/interfaces.md)
+  grid_rate_hz: 20.0             # rt/dogm/grid at most this often; 0 = after every update
+  objects: with_grid             # with_grid: objects and markers of each published grid; every_scan: of every scan
+  occupancy_rate_hz: 2.0         # rt/dogm/occupancy at most this often, from published grids; 0 = with every grid

@@ -8,7 +8,10 @@
 # Usage: scripts/pipeline.sh --dataset DIR --sequence NAME --out OUT_DIR
 #        scripts/pipeline.sh --dataset NUSCENES_ROOT --scene NAME --out OUT_DIR
 #                            [--mode radar_centric|hsbof_rs] [--domain N] [--rate X] [--no-render]
-#                            [--secure KEYSTORE]
+#                            [--secure KEYSTORE] [--live]
+# dogm_node publishes a grid and the objects for every scan, so the recorder scores every scan
+# like dogm_eval; --live runs the node's shipped output rates instead (config/dogm.yaml output:,
+# grid at 20 Hz of scan time, objects with each grid) and the recorder scores the published ones.
 # --scene: the scene is first written in the RadarScenes layout to OUT_DIR/dataset (dogm_convert),
 # which the bridge and the recorder then read.
 # --secure: DDS Security, each component with its identity folder KEYSTORE/<identity>
@@ -19,11 +22,11 @@
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-usage() { sed -n '2,18p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2; }
+usage() { sed -n '2,21p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2; }
 die() { echo "pipeline: $*" >&2; exit 2; }
 
 dataset="" sequence="" scene="" out="" mode="radar_centric" domain="${ROS_DOMAIN_ID:-0}" rate="0" render=1
-secure=""
+secure="" live=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --dataset) dataset="${2:-}"; shift 2 ;;
@@ -35,6 +38,7 @@ while [ $# -gt 0 ]; do
     --rate) rate="${2:-}"; shift 2 ;;
     --no-render) render=0; shift ;;
     --secure) secure="${2:-}"; shift 2 ;;
+    --live) live=1; shift ;;
     -h|--help) usage; exit 0 ;;
     *) usage; die "unknown argument '$1'" ;;
   esac
@@ -137,7 +141,9 @@ if [ -n "$secure" ]; then
   sec_recorder=(--secure "$secure/recorder") sec_bridge=(--secure "$secure/bridge")
 fi
 start static_map_exporter --out "$out/static_map.bt" --domain "$domain" "${sec_exporter[@]}"
-start dogm_node --mode "$mode" --domain "$domain" "${sec_node[@]}"
+output=(--grid-rate 0 --objects every_scan)
+[ "$live" = 1 ] && output=()
+start dogm_node --mode "$mode" --domain "$domain" "${output[@]}" "${sec_node[@]}"
 start dogm_recorder --dataset "$dataset" --sequence "$sequence" --out "$out" --mode "$mode" \
   --domain "$domain" "${render_flag[@]}" "${sec_recorder[@]}"
 wait_for_line dogm_recorder "ready" 60

@@ -6,7 +6,7 @@ if(NOT RDOGM_BUILD_BENCH OR NOT TARGET dogm_node)
 endif()
 
 add_executable(dogm_wire_bench dogm_wire_bench.cpp synthetic_scene.cpp)
-target_link_libraries(dogm_wire_bench PRIVATE rdogm_dataset rdogm_convert rdogm_dds rdogm_msgs
+target_link_libraries(dogm_wire_bench PRIVATE rdogm_dataset rdogm_convert rdogm_dds rdogm_msgs rdogm_pipeline
                       nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads)
 target_compile_options(dogm_wire_bench PRIVATE ${RDOGM_WARNINGS})
 target_compile_definitions(dogm_wire_bench PRIVATE RDOGM_CONFIG_DIR="${RDOGM_CONFIG_DIR}"

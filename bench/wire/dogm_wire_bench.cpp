@@ -45,6 +45,7 @@
 #include "rdogm/dds/lossless_write.hpp"
 #include "rdogm/dds/shutdown.hpp"
 #include "rdogm/dds/topics.hpp"
+#include "rdogm/dogm/output_schedule.hpp"
 #include "rdogm/radarscenes/dataset.hpp"
 #include "rdogm/radarscenes/sequence_reader.hpp"
 #include "rdogm_msgs/msg/DynamicGridPubSubTypes.h"
@@ -234,6 +235,8 @@ struct Options {
   std::vector<std::string> transports{"shm", "udp"};
   std::vector<std::string> views{"off", "on"};
   double occupancy_rate_hz = 0.0;
+  /// dogm_node --grid-rate with objects with each grid; unset: a grid and objects per scan.
+  std::optional<double> grid_rate_hz;
   std::string grid_reader = "all";
   std::optional<int> domain;
   std::string json_out, work_dir;
@@ -370,6 +373,7 @@ struct RunResult {
   std::string transport, profiles, views;
   std::string load_before, load_after;
   std::size_t sent = 0, received = 0, lost = 0, duplicates = 0, unknown = 0, late_writes = 0;
+  std::size_t expected = 0;  ///< grids (and objects) the node publishes for the scans sent
   /// Timed scans that waited for the node longer than one scan period (the node was behind).
   std::size_t behind = 0;
   double stream_s = 0;
@@ -427,6 +431,12 @@ RunResult runOne(const Options& opt, const Transport& tr, const std::string& vie
     node_args.push_back("--config");
     node_args.push_back(opt.node_config);
   }
+  if (opt.grid_rate_hz) {
+    node_args.insert(node_args.end(),
+                     {"--grid-rate", std::to_string(*opt.grid_rate_hz), "--objects", "with_grid"});
+  } else {
+    node_args.insert(node_args.end(), {"--grid-rate", "0", "--objects", "every_scan"});
+  }
   if (res.views_on) {
     node_args.push_back("--occupancy-rate");
     node_args.push_back(std::to_string(opt.occupancy_rate_hz));
@@ -444,6 +454,13 @@ RunResult runOne(const Options& opt, const Transport& tr, const std::string& vie
 
   std::unordered_map<std::int64_t, std::size_t> index_of;
   for (std::size_t k = 0; k < scans.size(); ++k) index_of[scans[k].stamp_us] = k;
+  // The scans whose grid and objects the node publishes while it runs (the node's own rule on
+  // the same stamps; every scan without --grid-rate).
+  std::vector<bool> expected(scans.size(), true);
+  if (opt.grid_rate_hz) {
+    rdogm::dogm::OutputSchedule schedule(*opt.grid_rate_hz);
+    for (std::size_t k = 0; k < scans.size(); ++k) expected[k] = schedule.due(scans[k].stamp_us);
+  }
   std::vector<std::int64_t> t_write(scans.size(), 0), t_write_done(scans.size(), 0);
   ReceiveLog grids, objects, occupancy, octomaps;
   grids.reserve(scans.size() + 16);
@@ -538,8 +555,11 @@ RunResult runOne(const Options& opt, const Transport& tr, const std::string& vie
         ++res.sent;
       }
       // Every grid, or 10 s after the last scan.
+      res.expected = static_cast<std::size_t>(
+          std::count(expected.begin(), expected.begin() + static_cast<long>(res.sent), true));
       const auto deadline = Clock::now() + std::chrono::seconds(10);
-      while ((grids.size() < res.sent || objects.size() < res.sent) && Clock::now() < deadline) {
+      while ((grids.size() < res.expected || objects.size() < res.expected) &&
+             Clock::now() < deadline) {
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
       }
       stream_end = Clock::now();
@@ -586,6 +606,7 @@ RunResult runOne(const Options& opt, const Transport& tr, const std::string& vie
   double sum_det = 0, sum_particles = 0;
   std::size_t n_rows = 0;
   for (std::size_t k = 0; k < res.sent; ++k) {
+    if (!expected[k]) continue;
     if (count[k] == 0) {
       ++res.lost;
       continue;
@@ -680,13 +701,13 @@ RunResult runOne(const Options& opt, const Transport& tr, const std::string& vie
     res.octomap_age = summarize(age);
   }
 
-  res.ok = res.sent == scans.size() && res.lost == 0 && res.objects_received == res.sent &&
+  res.ok = res.sent == scans.size() && res.lost == 0 && res.objects_received >= res.expected &&
            res.e2e.n > 0 && res.node_exit == 0 && (!res.views_on || res.exporter_exit == 0);
   if (!res.ok) {
     std::ostringstream why;
-    why << "sent " << res.sent << "/" << scans.size() << ", grids lost " << res.lost
-        << ", objects received " << res.objects_received << ", latencies " << res.e2e.n
-        << ", dogm_node exit " << res.node_exit;
+    why << "sent " << res.sent << "/" << scans.size() << ", grids expected " << res.expected
+        << ", grids lost " << res.lost << ", objects received " << res.objects_received
+        << ", latencies " << res.e2e.n << ", dogm_node exit " << res.node_exit;
     if (res.views_on) why << ", exporter exit " << res.exporter_exit;
     res.problem = why.str();
   }
@@ -788,6 +809,7 @@ Json toJson(const RunResult& r) {
   j["ok"] = r.ok;
   if (!r.problem.empty()) j["problem"] = r.problem;
   j["sent"] = r.sent;
+  j["grids_expected"] = r.expected;
   j["received"] = r.received;
   j["lost"] = r.lost;
   j["duplicates"] = r.duplicates;
@@ -914,6 +936,10 @@ int main(int argc, char** argv) {
                  "dogm_node --occupancy-rate with views on (0: after every update)")
       ->check(CLI::Range(0.0, 1000.0))
       ->capture_default_str();
+  app.add_option("--grid-rate", opt.grid_rate_hz,
+                 "dogm_node --grid-rate HZ with objects with each grid (default: a grid and "
+                 "objects for every scan, --grid-rate 0 --objects every_scan)")
+      ->check(CLI::Range(0.0, 1000.0));
   app.add_option("--grid-reader", opt.grid_reader,
                  "all: lossless reader like the recorder (bounded KEEP_ALL); last1: a viewer's "
                  "keep last 1")
@@ -1071,6 +1097,7 @@ int main(int argc, char** argv) {
         {"duration_s", opt.duration_s},
         {"warmup_s", opt.warmup_s},
         {"occupancy_rate_hz", opt.occupancy_rate_hz},
+        {"grid_rate_hz", opt.grid_rate_hz ? Json(*opt.grid_rate_hz) : Json()},
         {"grid_reader", opt.grid_reader},
         {"domain", domain}};
     Json arr = Json::array();

@@ -3,7 +3,8 @@
 // 1. both ways give the same objects for the same scans, also across a filter reset;
 // 2. after a filter reset (a forward time jump above time.max_gap_s) the objects are those of a
 //    pipeline started at the jump: the tracks (and their ids) start again with the filter;
-// 3. a skipped scan (time backwards) changes neither the filter nor the objects.
+// 3. a skipped scan (time backwards) changes neither the filter nor the objects;
+// 4. dogm_node's output schedule (OutputSchedule): which states a given rate publishes.
 // Scans: a simulated crossing car (dogm_sim core, shipped configs), with a 5 s jump at about 5 s.
 #include <gtest/gtest.h>
 
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "rdogm/common/ordered_worker.hpp"
+#include "rdogm/dogm/output_schedule.hpp"
 #include "rdogm/dogm/pipeline.hpp"
 #include "rdogm/radarscenes/dataset.hpp"
 #include "rdogm/radarscenes/sequence_reader.hpp"
@@ -189,3 +191,52 @@ TEST(Pipeline, AScanBackInTimeChangesNeitherTheFilterNorTheObjects) {
 }
 
 }  // namespace
+
+namespace {
+/// The stamps of `stamps` that the schedule publishes.
+std::vector<std::int64_t> published(double rate_hz, const std::vector<std::int64_t>& stamps,
+                                    std::int64_t restart_at = -1) {
+  rdogm::dogm::OutputSchedule s(rate_hz);
+  std::vector<std::int64_t> out;
+  for (std::int64_t t : stamps) {
+    if (s.due(t, t == restart_at)) out.push_back(t);
+  }
+  return out;
+}
+}  // namespace
+
+TEST(OutputSchedule, PublishesTheFirstScanAtOrAfterEachDueTimeOnAGridOfOnePeriod) {
+  // Scans every 12 ms (five radars at ~17 Hz), 20 Hz output: due at 0, 50, 100, 150, ... ms.
+  std::vector<std::int64_t> stamps;
+  for (int k = 0; k <= 25; ++k) stamps.push_back(1000000 + 12000 * k);
+  EXPECT_EQ(published(20.0, stamps), (std::vector<std::int64_t>{1000000, 1060000, 1108000, 1156000,
+                                                                1204000, 1252000, 1300000}));
+  // 300 ms of scans give 7 states (0, 50, ... 300 ms due): 20 Hz on average, no drift.
+  EXPECT_EQ(rdogm::dogm::OutputSchedule(20.0).periodUs(), 50000);
+  // Rate 0: every state.
+  EXPECT_EQ(published(0.0, stamps), stamps);
+  // A scan rate below the output rate: every state.
+  const std::vector<std::int64_t> slow{0, 100000, 200000, 300000};
+  EXPECT_EQ(published(20.0, slow), slow);
+}
+
+TEST(OutputSchedule, AGapOrARestartReanchorsTheGridAtTheNextScan) {
+  // 2 Hz bursts of five scans 10 ms apart (nuScenes key frames): the first scan of each burst.
+  std::vector<std::int64_t> bursts;
+  for (int b = 0; b < 3; ++b) {
+    for (int k = 0; k < 5; ++k) bursts.push_back(500000 * b + 10000 * k);
+  }
+  EXPECT_EQ(published(20.0, bursts), (std::vector<std::int64_t>{0, 500000, 1000000}));
+  // A restart (filter reset) publishes at once and anchors there: 30 ms after the last due time.
+  const std::vector<std::int64_t> stamps{0, 30000, 50000, 80000, 100000, 130000, 150000};
+  EXPECT_EQ(published(20.0, stamps), (std::vector<std::int64_t>{0, 50000, 100000, 150000}));
+  EXPECT_EQ(published(20.0, stamps, 30000), (std::vector<std::int64_t>{0, 30000, 80000, 130000}));
+}
+
+TEST(OutputSchedule, AStampBeforeTheNextDueTimeIsNotDueEvenWhenItGoesBack) {
+  rdogm::dogm::OutputSchedule s(10.0);
+  EXPECT_TRUE(s.due(1000000));
+  EXPECT_FALSE(s.due(1050000));
+  EXPECT_FALSE(s.due(900000));  // back in time (the filter skips such a scan)
+  EXPECT_TRUE(s.due(1100000));
+}

@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <regex>
 #include <string>
 #include <thread>
@@ -106,11 +107,15 @@ class DogmNode : public ::testing::Test {
     }
     fs::remove_all(dir_);
   }
-  void startNode(int domain) {
-    node_pid_ = rdogm::test::spawnProcess(
-        {std::string(RDOGM_BIN_DIR) + "/dogm_node", "--domain", std::to_string(domain),
-         "--occupancy-rate", "0", "--log-period", "0.5"},
-        dir_ / "node.log");
+  /// Without `output`: a grid, objects and an occupancy view for every scan (the tests of what
+  /// happens to single scans); {} runs the shipped output rates.
+  void startNode(int domain,
+                 std::vector<std::string> output = {"--grid-rate", "0", "--objects", "every_scan",
+                                                    "--occupancy-rate", "0"}) {
+    std::vector<std::string> args{std::string(RDOGM_BIN_DIR) + "/dogm_node", "--domain",
+                                  std::to_string(domain), "--log-period", "0.5"};
+    args.insert(args.end(), output.begin(), output.end());
+    node_pid_ = rdogm::test::spawnProcess(args, dir_ / "node.log");
     ASSERT_GT(node_pid_, 0);
   }
   int stopNode() {
@@ -160,7 +165,10 @@ class DogmNode : public ::testing::Test {
   pid_t node_pid_ = -1;
 };
 
-TEST_F(DogmNode, SimulatedCrossingCarGivesOneValidGridPerScanWithTheCarDynamic) {
+// The shipped output rates (config/dogm.yaml output:): the grid at 20 Hz of scan time while the
+// filter takes all of the paper set's ~98 scans/s, the objects with each grid, the occupancy view
+// at 2 Hz, and at shutdown the state of the last scan.
+TEST_F(DogmNode, SimulatedCrossingCarGivesValidGridsAtTheOutputRateWithTheCarDynamic) {
   const std::string bin = RDOGM_BIN_DIR;
   const fs::path ds = dir_ / "ds";
   ASSERT_EQ(std::system((bin +
@@ -176,63 +184,104 @@ TEST_F(DogmNode, SimulatedCrossingCarGivesOneValidGridPerScanWithTheCarDynamic) 
   rdogm::dds::Participant participant(o);
   rdogm::dds::Reader<rdogm_msgs::msg::DynamicGridPubSubType> grids(participant, topics::kGrid,
                                                                    topics::gridReaderAllQos());
-  startNode(domain);
+  // Objects and views are taken as they come (a lossless reader that is not read holds the node).
+  std::mutex mutex;
+  std::vector<std::int64_t> object_stamps, view_stamps;
+  std::uint32_t view_width = 0;
+  std::string view_frame;
+  rdogm::dds::Reader<rdogm_msgs::msg::DynamicObjectArrayPubSubType> objects(
+      participant, topics::kObjects, topics::objectsLosslessQos(),
+      [&](const rdogm_msgs::msg::DynamicObjectArray& m) {
+        std::lock_guard<std::mutex> lock(mutex);
+        object_stamps.push_back(rdogm::convert::fromRosTime(m.header().stamp()));
+      });
+  rdogm::dds::Reader<nav_msgs::msg::OccupancyGridPubSubType> occupancy(
+      participant, topics::kOccupancy, topics::occupancyQos(),
+      [&](const nav_msgs::msg::OccupancyGrid& m) {
+        std::lock_guard<std::mutex> lock(mutex);
+        view_stamps.push_back(rdogm::convert::fromRosTime(m.header().stamp()));
+        view_width = m.info().width();
+        view_frame = m.header().frame_id();
+      });
+  startNode(domain, {});
   ASSERT_TRUE(grids.waitForMatch(1, std::chrono::seconds(20)));
+  ASSERT_TRUE(objects.waitForMatch(1, std::chrono::seconds(20)));
+  ASSERT_TRUE(occupancy.waitForMatch(1, std::chrono::seconds(20)));
+  std::this_thread::sleep_for(std::chrono::seconds(1));  // the node's writers match us too
   const pid_t bridge =
       rdogm::test::spawnProcess({bin + "/dogm_bridge", "--dataset", ds.string(), "--sequence",
                                  "sequence_1", "--rate", "0", "--domain", std::to_string(domain)},
                                 dir_ / "bridge.log");
 
-  // Ground truth of the car by timestamp.
+  // Ground truth of the car by timestamp; the scan stamps of the sequence.
   std::map<std::int64_t, rdogm::radarscenes::GtObject> car;
   for (const auto& g :
        rdogm::radarscenes::readObjectsGt((ds / "sequence_1/objects_gt.csv").string()))
     if (g.label_id == 0) car[g.timestamp_us] = g;
   ASSERT_FALSE(car.empty());
+  std::int64_t first_us = 0, last_us = 0;
+  {
+    const auto dataset = rdogm::radarscenes::Dataset::open(ds.string());
+    auto reader = rdogm::radarscenes::SequenceReader::open(dataset, "sequence_1");
+    rdogm::radarscenes::ScanRecord rec;
+    ASSERT_TRUE(reader.next(rec));
+    first_us = last_us = rec.scan.timestamp_us;
+    while (reader.next(rec)) last_us = rec.scan.timestamp_us;
+  }
 
-  std::size_t received = 0, invalid = 0, car_frames = 0, car_dynamic = 0;
-  std::int64_t last_t = std::numeric_limits<std::int64_t>::min();
-  bool monotonic = true;
+  std::vector<std::int64_t> stamps;
+  std::size_t invalid = 0, car_frames = 0, car_dynamic = 0;
   rdogm_msgs::msg::DynamicGrid msg;
   rdogm::GridSnapshot g;
   std::string why;
-  while (grids.takeWait(msg, std::chrono::seconds(15))) {
-    ASSERT_EQ(rdogm::convert::fromMsg(msg, g), "");
-    ++received;
-    if (!gridValid(g, why)) ++invalid;
-    monotonic = monotonic && g.timestamp_us > last_t;
-    last_t = g.timestamp_us;
-    const auto it = car.find(g.timestamp_us);
-    // Score the second half, once the filter had time to see the car.
-    if (it != car.end() && received > 200 &&
-        std::hypot(it->second.x_seq_m - g.ego.x_m, it->second.y_seq_m - g.ego.y_m) < 40.0) {
-      ++car_frames;
-      if (maxDynamicNear(g, it->second.x_seq_m, it->second.y_seq_m, 2.5) > 0.5f) ++car_dynamic;
+  auto take = [&](std::chrono::milliseconds wait) {
+    while (grids.takeWait(msg, wait)) {
+      ASSERT_EQ(rdogm::convert::fromMsg(msg, g), "");
+      if (!gridValid(g, why)) ++invalid;
+      stamps.push_back(g.timestamp_us);
+      const auto it = car.find(g.timestamp_us);
+      // Score the second half, once the filter had time to see the car.
+      if (it != car.end() && g.timestamp_us > first_us + (last_us - first_us) / 2 &&
+          std::hypot(it->second.x_seq_m - g.ego.x_m, it->second.y_seq_m - g.ego.y_m) < 40.0) {
+        ++car_frames;
+        if (maxDynamicNear(g, it->second.x_seq_m, it->second.y_seq_m, 2.5) > 0.5f) ++car_dynamic;
+      }
     }
-  }
+  };
+  take(std::chrono::milliseconds(15000));
   EXPECT_EQ(rdogm::test::waitProcess(bridge, std::chrono::seconds(30)), 0)
       << rdogm::test::readFile(dir_ / "bridge.log");
-
-  // The occupancy view is transient local: a reader joining now gets the last one.
-  rdogm::dds::Reader<nav_msgs::msg::OccupancyGridPubSubType> occupancy(
-      participant, topics::kOccupancy, topics::occupancyQos());
-  nav_msgs::msg::OccupancyGrid occ;
-  ASSERT_TRUE(occupancy.takeWait(occ, std::chrono::seconds(10)));
-  EXPECT_EQ(occ.info().width(), msg.width());
-  EXPECT_EQ(rdogm::convert::fromRosTime(occ.header().stamp()), last_t);
-  EXPECT_EQ(occ.header().frame_id(), "odom");
-
   EXPECT_EQ(stopNode(), 0) << rdogm::test::readFile(dir_ / "node.log");
+  take(std::chrono::milliseconds(2000));  // the state of the last scan, published at shutdown
   const std::string log = rdogm::test::readFile(dir_ / "node.log");
-  // One grid per scan the bridge delivered (empty scans included: they still update free space).
-  const std::string bridge_log = rdogm::test::readFile(dir_ / "bridge.log");
-  const auto pos = bridge_log.find("done: ");
-  ASSERT_NE(pos, std::string::npos) << bridge_log;
-  const std::size_t published = std::stoul(bridge_log.substr(pos + 6));
-  EXPECT_EQ(received, published) << log;
+
+  ASSERT_GE(stamps.size(), 2u) << log;
   EXPECT_EQ(invalid, 0u) << why;
-  EXPECT_TRUE(monotonic);
-  ASSERT_GT(car_frames, 50u);
+  EXPECT_EQ(stamps.front(), first_us);
+  EXPECT_EQ(stamps.back(), last_us) << "the last state goes out at shutdown";
+  // 20 Hz over the ~5 s sequence: the first scan at or after each due time (scans ~10 ms apart).
+  const double span_s = static_cast<double>(last_us - first_us) * 1e-6;
+  EXPECT_GE(static_cast<double>(stamps.size()), 20.0 * span_s - 1.0);
+  EXPECT_LE(static_cast<double>(stamps.size()), 20.0 * span_s + 2.0);
+  for (std::size_t k = 1; k + 1 < stamps.size(); ++k) {
+    EXPECT_GE(stamps[k] - stamps[k - 1], 50000 - 15000) << "grid " << k;
+    EXPECT_LE(stamps[k] - stamps[k - 1], 50000 + 15000) << "grid " << k;
+  }
+  EXPECT_NE(log.find("stopped: "), std::string::npos) << log;
+  EXPECT_NE(log.find(" scans, " + std::to_string(stamps.size()) + " grids"), std::string::npos)
+      << log;
+
+  std::lock_guard<std::mutex> lock(mutex);
+  // The objects: those of each published grid, same stamps, in order.
+  EXPECT_EQ(object_stamps, stamps);
+  // The occupancy view: at most 2 Hz of scan time, the last one of the last grid.
+  ASSERT_FALSE(view_stamps.empty());
+  EXPECT_EQ(view_width, msg.width());
+  EXPECT_EQ(view_frame, "odom");
+  EXPECT_EQ(view_stamps.back(), last_us);
+  EXPECT_LE(static_cast<double>(view_stamps.size()), 2.0 * span_s + 2.0);
+
+  ASSERT_GT(car_frames, 15u);
   // The node's wiring is under test here; the filter's detection quality is measured by dogm_eval
   // (docs/evaluation.md); this bound only guards against the node losing the car altogether.
   EXPECT_GE(static_cast<double>(car_dynamic) / static_cast<double>(car_frames), 0.6)

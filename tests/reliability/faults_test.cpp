@@ -181,7 +181,9 @@ class Faults : public ::testing::Test {
     return ds;
   }
   std::vector<std::string> node(const std::vector<std::string>& extra = {}) const {
-    std::vector<std::string> a{"dogm_node", "--domain", domain_, "--log-period", "0.5"};
+    // A grid and objects for every scan: what each scan's fate is, is what these tests count.
+    std::vector<std::string> a{"dogm_node",   "--domain", domain_,     "--log-period", "0.5",
+                               "--grid-rate", "0",        "--objects", "every_scan"};
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
   }

@@ -160,6 +160,10 @@ class Security : public ::testing::Test {
     std::vector<std::string> args = {std::string(RDOGM_BIN_DIR) + "/dogm_node",
                                      "--domain",
                                      std::to_string(domain),
+                                     "--grid-rate",
+                                     "0",
+                                     "--objects",
+                                     "every_scan",
                                      "--occupancy-rate",
                                      "0",
                                      "--log-period",
@@ -268,6 +272,16 @@ TEST_F(Security, SecuredBridgeNodeAndExporterDeliverEveryGridToASecuredViewer) {
   // The node's grid has two secured readers: this viewer and the exporter.
   ASSERT_TRUE(grids.waitForMatch(1, std::chrono::seconds(30))) << log("node.log");
   ASSERT_TRUE(octomaps.waitForMatch(1, std::chrono::seconds(30))) << log("exporter.log");
+  // ... and the exporter's reader has matched the node's grid writer (its status line says so;
+  // under load secured discovery of that pair can take longer than the viewer's).
+  const auto match_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (log("exporter.log").find("grid writers matched 1") == std::string::npos &&
+         std::chrono::steady_clock::now() < match_deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_NE(log("exporter.log").find("grid writers matched 1"), std::string::npos)
+      << log("exporter.log");
+  std::this_thread::sleep_for(std::chrono::seconds(1));  // the node's writer matches it too
   const pid_t bridge = spawn(
       {bin + "/dogm_bridge", "--dataset", ds.string(), "--sequence", "sequence_1", "--rate", "0",
        "--domain", std::to_string(domain), "--wait-readers", "1", "--secure", identity("bridge")},

@@ -12,6 +12,9 @@ namespace rdogm::dogm {
 
 const char* modeName(Mode m) { return m == Mode::kRadarCentric ? "radar_centric" : "hsbof_rs"; }
 const char* ismName(IsmType t) { return t == IsmType::kRadarFov ? "radar_fov" : "ray_cast"; }
+const char* objectsCadenceName(ObjectsCadence c) {
+  return c == ObjectsCadence::kWithGrid ? "with_grid" : "every_scan";
+}
 const char* particleSchemeName(ParticleScheme s) {
   return s == ParticleScheme::kDynamicCells ? "dynamic_cells" : "global_budget";
 }
@@ -222,6 +225,21 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root, const config::Source& so
     p.compute.threads = static_cast<int>(threads);
     m.finish();
   }
+  {
+    config::Section m = r.sub("output");
+    m.get("grid_rate_hz", p.output.grid_rate_hz);
+    std::string objects_s = objectsCadenceName(p.output.objects);
+    m.get("objects", objects_s);
+    if (objects_s == "with_grid") {
+      p.output.objects = ObjectsCadence::kWithGrid;
+    } else if (objects_s == "every_scan") {
+      p.output.objects = ObjectsCadence::kEveryScan;
+    } else {
+      m.fail("objects", "'" + objects_s + "' is not one of with_grid, every_scan");
+    }
+    m.get("occupancy_rate_hz", p.output.occupancy_rate_hz);
+    m.finish();
+  }
   r.finish();
   p.validate();
   return p;
@@ -331,6 +349,8 @@ void DogmParams::validate() const {
   if (time.max_detections < 1) fail("time.max_detections", "must be at least 1");
   requireRange("time.min_state_probability", time.min_state_probability, 0.0, 0.01);
   if (compute.threads < 1 || compute.threads > 2) fail("compute.threads", "must be 1 or 2");
+  requireRange("output.grid_rate_hz", output.grid_rate_hz, 0.0, 1000.0);
+  requireRange("output.occupancy_rate_hz", output.occupancy_rate_hz, 0.0, 1000.0);
 }
 
 }  // namespace rdogm::dogm

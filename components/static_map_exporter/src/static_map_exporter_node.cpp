@@ -325,12 +325,13 @@ int main(int argc, char** argv) {
         const std::uint64_t cols = columns_integrated.load();
         std::printf(
             "[%s] grids %llu received, %llu integrated, %llu dropped; cells integrated "
-            "%llu (+%llu); map %zu nodes, %.2f MB (at last save, %.3f s)\n",
+            "%llu (+%llu); map %zu nodes, %.2f MB (at last save, %.3f s); grid writers "
+            "matched %d\n",
             kName, static_cast<unsigned long long>(grids_received.load()),
             static_cast<unsigned long long>(grids_integrated.load()),
             static_cast<unsigned long long>(queue.dropped()), static_cast<unsigned long long>(cols),
             static_cast<unsigned long long>(cols - logged_columns), nodes,
-            static_cast<double>(last_bytes) / kBytesPerMb, last_save_s);
+            static_cast<double>(last_bytes) / kBytesPerMb, last_save_s, reader->matchedWriters());
         std::fflush(stdout);
         logged_columns = cols;
       }

@@ -42,6 +42,12 @@ dogm::DogmParams loadParams(const DogmNodeOptions& o) {
     p.applyMode(o.mode == "hsbof_rs" ? dogm::Mode::kHsbofRs : dogm::Mode::kRadarCentric);
   }
   if (o.threads) p.compute.threads = *o.threads;
+  if (o.grid_rate_hz) p.output.grid_rate_hz = *o.grid_rate_hz;
+  if (o.occupancy_rate_hz) p.output.occupancy_rate_hz = *o.occupancy_rate_hz;
+  if (o.objects) {
+    p.output.objects = *o.objects == "every_scan" ? dogm::ObjectsCadence::kEveryScan
+                                                  : dogm::ObjectsCadence::kWithGrid;
+  }
   p.validate();
   return p;
 }
@@ -61,6 +67,8 @@ DogmNode::DogmNode(const DogmNodeOptions& options)
       params_(loadParams(options)),
       object_params_(dogm::ObjectParams::fromYamlFile(options.objects_config)),
       grid_writes_(nodePolicy()),
+      grid_schedule_(params_.output.grid_rate_hz),
+      occupancy_schedule_(params_.output.occupancy_rate_hz),
       objects_writes_(nodePolicy()) {
   if (!opt_.timing_csv.empty() && !timing_.open(opt_.timing_csv)) {
     throw std::runtime_error("--timing-csv: cannot write '" + opt_.timing_csv + "'");
@@ -83,14 +91,21 @@ DogmNode::DogmNode(const DogmNodeOptions& options)
   pipeline_ = std::make_unique<dogm::Pipeline>(params_, object_params_, opt_.seed);
 
   log_period_ = seconds(opt_.log_period_s);
-  occupancy_period_ = seconds(opt_.occupancy_rate_hz > 0 ? 1.0 / opt_.occupancy_rate_hz : 0.0);
   next_log_ = Clock::now() + log_period_;
-  next_occupancy_ = Clock::now();
   worker_ = std::make_unique<OrderedWorker<Job>>(kExtractionQueue,
                                                  [this](Job& job) { extractAndPublish(job); });
-  std::fprintf(stderr, "dogm_node: mode %s, grid %d x %d at %.2f m, domain %d\n",
+  const auto rate = [](double hz) {
+    return hz > 0 ? std::to_string(hz).substr(0, std::to_string(hz).find('.') + 2) + " Hz"
+                  : std::string("every update");
+  };
+  std::fprintf(stderr,
+               "dogm_node: mode %s, grid %d x %d at %.2f m, domain %d, output: grid %s, objects "
+               "%s, occupancy %s\n",
                dogm::modeName(params_.mode), params_.gridCells(), params_.gridCells(),
-               params_.grid.resolution_m, popts.domain_id);
+               params_.grid.resolution_m, popts.domain_id,
+               rate(params_.output.grid_rate_hz).c_str(),
+               dogm::objectsCadenceName(params_.output.objects),
+               opt_.no_occupancy ? "off" : rate(params_.output.occupancy_rate_hz).c_str());
 }
 
 DogmNode::~DogmNode() {
@@ -111,7 +126,7 @@ void DogmNode::extractAndPublish(Job& job) {
     convert::toMarkers(objects, stamp_us, markers_msg_);
     markers_writer_->write(markers_msg_);
     const auto t_published = Clock::now();
-    timing_.workerDone(job.timing_seq, steadyNs(t_extracted), steadyNs(t_published));
+    if (job.timed) timing_.workerDone(job.timing_seq, steadyNs(t_extracted), steadyNs(t_published));
     timed = true;
     std::lock_guard<std::mutex> lock(worker_stats_mutex_);
     ++worker_period_.frames;
@@ -120,18 +135,53 @@ void DogmNode::extractAndPublish(Job& job) {
     worker_period_.publish_ms.push_back(msBetween(t_extracted, t_published));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dogm_node: object extraction failed: %s\n", e.what());
-    if (!timed) timing_.workerDone(job.timing_seq, 0, 0);  // the later rows still go out
+    if (!timed && job.timed)
+      timing_.workerDone(job.timing_seq, 0, 0);  // the later rows still go out
     dds::requestShutdown();
   }
 }
 
-void DogmNode::publishOccupancyIfDue(Clock::time_point now) {
-  if (!occupancy_writer_ || !occupancy_pending_ || now < next_occupancy_) return;
-  convert::toOccupancyGrid(snapshot_, occupancy_msg_);
-  occupancy_writer_->write(occupancy_msg_);
-  if (timing_.enabled()) timing_.current().occupancy_written = steadyNs(Clock::now());
-  occupancy_pending_ = false;
-  next_occupancy_ = now + occupancy_period_;
+bool DogmNode::publishGrid(bool view_now, bool timed) {
+  ScanTiming scratch;
+  ScanTiming& tm = timed ? timing_.current() : scratch;
+  pipeline_->filter().snapshot(snapshot_);
+  if (timing_.enabled()) {
+    tm.particles = pipeline_->filter().numParticles();
+    tm.snapshot = steadyNs(Clock::now());
+  }
+  convert::toMsg(snapshot_, grid_msg_);
+  if (timing_.enabled()) tm.grid_msg = steadyNs(Clock::now());
+  const bool delivered =
+      grid_writes_.write(*grid_writer_, grid_msg_) != dds::WriteOutcome::kGivenUp;
+  if (timing_.enabled()) tm.grid_written = steadyNs(Clock::now());
+  grid_behind_ = false;
+  view_behind_ = true;
+  // The occupancy view is a view of the same grid: out before the objects as well.
+  if (occupancy_writer_ && (occupancy_schedule_.due(state_stamp_us_) || view_now)) {
+    convert::toOccupancyGrid(snapshot_, occupancy_msg_);
+    occupancy_writer_->write(occupancy_msg_);
+    if (timing_.enabled()) tm.occupancy_written = steadyNs(Clock::now());
+    view_behind_ = false;
+  }
+  if (delivered) ++period_.grids;
+  return delivered;
+}
+
+void DogmNode::handOffObjects(bool timed) {
+  // The objects of the same time, from the worker; consumers pair them with the grid by
+  // timestamp (the two topics may arrive in either order). The gather must come before the next
+  // update.
+  bool waited = false;
+  Job& job = worker_->acquire(waited);
+  if (waited) ++period_.extraction_waits;
+  pipeline_->gather(job.extraction);
+  job.timed = timed && timing_.enabled();
+  if (job.timed) {
+    job.timing_seq = timing_.currentSeq();
+    timing_.expectWorker();
+  }
+  worker_->submit();
+  objects_behind_ = false;
 }
 
 // One scan: convert, update, publish the grid, hand the extraction over (or count why the scan
@@ -172,35 +222,22 @@ void DogmNode::onScan(Clock::time_point taken) {
     ++period_.resets;
     std::fprintf(stderr, "dogm_node: %s\n", r.update.message.c_str());
   }
+  state_stamp_us_ = scan_.timestamp_us;
   // The grid goes out first: its readers need nothing from the object extraction, which would
   // otherwise add its time (HDBSCAN* over the particles) to every grid's latency.
-  pipeline_->filter().snapshot(snapshot_);
-  if (timing_.enabled()) {
-    tm.particles = pipeline_->filter().numParticles();
-    tm.snapshot = steadyNs(Clock::now());
+  const bool grid_due = grid_schedule_.due(scan_.timestamp_us, r.tracks_reset);
+  if (grid_due) {
+    publishGrid(false, true);
+  } else {
+    grid_behind_ = true;
   }
-  convert::toMsg(snapshot_, grid_msg_);
-  if (timing_.enabled()) tm.grid_msg = steadyNs(Clock::now());
-  const bool grid_delivered =
-      grid_writes_.write(*grid_writer_, grid_msg_) != dds::WriteOutcome::kGivenUp;
-  const auto t_grid_written = Clock::now();
-  if (timing_.enabled()) tm.grid_written = steadyNs(t_grid_written);
-  // The occupancy view is a view of the same grid: out before the objects as well.
-  occupancy_pending_ = true;
-  publishOccupancyIfDue(t_grid_written);
-  // The objects of the same time, from the worker; consumers pair them with the grid by
-  // timestamp (the two topics may arrive in either order). The gather must come before the next
-  // update.
-  bool waited = false;
-  Job& job = worker_->acquire(waited);
-  if (waited) ++period_.extraction_waits;
-  pipeline_->gather(job.extraction);
-  job.timing_seq = timing_.currentSeq();
-  timing_.expectWorker();
-  worker_->submit();
+  if (grid_due || params_.output.objects == dogm::ObjectsCadence::kEveryScan) {
+    handOffObjects(true);
+  } else {
+    objects_behind_ = true;
+  }
   period_.cycle_ms.push_back(msBetween(t0, t_updated));
   period_.publish_ms.push_back(msBetween(t_updated, Clock::now()));
-  if (grid_delivered) ++period_.grids;
 }
 
 void DogmNode::logStatus() {
@@ -238,16 +275,19 @@ void DogmNode::spin() {
   while (!dds::shutdownRequested()) {
     if (scan_reader_->takeWait(scan_msg_, std::chrono::milliseconds(50))) onScan(Clock::now());
     const auto now = Clock::now();
-    publishOccupancyIfDue(now);
     if (now >= next_log_) {
       logStatus();
       next_log_ = now + log_period_;
     }
   }
   // Stopping: the scans already received are still processed (the bridge counts them as
-  // delivered), then the last occupancy view is published.
+  // delivered), then the last state goes out where the schedule had not published it: grid,
+  // objects, occupancy view.
   while (scan_reader_->take(scan_msg_)) onScan(Clock::now());
-  if (occupancy_writer_ && occupancy_pending_) {
+  if (grid_behind_) {
+    publishGrid(true, false);  // not a scan's row of the timing log
+    if (objects_behind_) handOffObjects(false);
+  } else if (occupancy_writer_ && view_behind_) {
     convert::toOccupancyGrid(snapshot_, occupancy_msg_);
     occupancy_writer_->write(occupancy_msg_);
   }
@@ -256,6 +296,8 @@ void DogmNode::spin() {
   // (a writer that gave a sample up will not get its acknowledgements either)
   if (!grid_writes_.wedged()) grid_writer_->waitForAcknowledgments(std::chrono::seconds(5));
   if (!objects_writes_.wedged()) objects_writer_->waitForAcknowledgments(std::chrono::seconds(5));
+  // The last view, for readers that are there now (late joiners get it while the node lives).
+  if (occupancy_writer_) occupancy_writer_->waitForAcknowledgments(std::chrono::seconds(2));
   total_.scans += period_.scans;
   total_.grids += period_.grids;
   total_.extraction_waits += period_.extraction_waits;

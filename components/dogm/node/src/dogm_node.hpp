@@ -1,16 +1,20 @@
-// dogm_node: the DOGM component. RadarScan in (rt/radar/scan); after every update the grid
-// (rt/dogm/grid), the objects (rt/dogm/objects) and their rviz2 markers (rt/dogm/markers), and at
-// a configurable rate the ROS 2 occupancy view (rt/dogm/occupancy). The shape of a ROS 2
-// component: the constructor reads the parameters and makes the endpoints, onScan() is the one
-// callback per scan; the filter, the object extraction and the reset rule are the library's
-// rdogm::dogm::Pipeline (the same road as dogm_eval's), messages go through rdogm_convert.
+// dogm_node: the DOGM component. RadarScan in (rt/radar/scan); the grid (rt/dogm/grid) at the
+// configured output rate in scan time (config/dogm.yaml `output:`, default 20 Hz; 0 = after every
+// update), the objects (rt/dogm/objects) and their rviz2 markers (rt/dogm/markers) with each
+// published grid or after every scan, and the ROS 2 occupancy view (rt/dogm/occupancy) from
+// published grids at its own rate. The filter runs every step for every scan whatever the output
+// rate. The shape of a ROS 2 component: the constructor reads the parameters and makes the
+// endpoints, onScan() is the one callback per scan; the filter, the object extraction and the
+// reset rule are the library's rdogm::dogm::Pipeline (the same road as dogm_eval's), the cadence
+// is rdogm::dogm::OutputSchedule, messages go through rdogm_convert.
 //
 // Two threads: the main thread takes a scan, updates the filter, publishes the grid (and the
-// occupancy view when due) and hands what the object extraction needs (Pipeline::gather) to the
+// occupancy view) when due and hands what the object extraction needs (Pipeline::gather) to the
 // extraction worker through a bounded queue; the worker extracts (Pipeline::finish) and publishes
 // the objects and markers, in scan order. So the grid of a scan does not wait for the previous
 // scan's extraction. Lossless: when the worker is behind, the main thread waits for a free slot
-// (counted: "extraction waits" in the status line).
+// (counted: "extraction waits" in the status line). At shutdown the last state goes out (grid,
+// objects, occupancy view) when the schedule had not published it.
 #pragma once
 
 #include <chrono>
@@ -25,6 +29,7 @@
 #include "rdogm/common/ordered_worker.hpp"
 #include "rdogm/dds/endpoint.hpp"
 #include "rdogm/dds/lossless_write.hpp"
+#include "rdogm/dogm/output_schedule.hpp"
 #include "rdogm/dogm/pipeline.hpp"
 #include "rdogm_msgs/msg/DynamicGridPubSubTypes.h"
 #include "rdogm_msgs/msg/DynamicObjectArrayPubSubTypes.h"
@@ -42,7 +47,9 @@ struct DogmNodeOptions {
   std::optional<int> threads;  ///< compute.threads override
   std::optional<int> domain;
   std::string profiles, secure_dir, timing_csv;
-  double occupancy_rate_hz = 2.0;  ///< 0: after every update
+  // Overrides of the config's output: section.
+  std::optional<double> grid_rate_hz, occupancy_rate_hz;
+  std::optional<std::string> objects;  ///< with_grid | every_scan
   bool no_occupancy = false;
   double log_period_s = 1.0;
   std::uint64_t seed = 1;
@@ -61,6 +68,7 @@ class DogmNode {
   struct Job {
     dogm::ExtractionJob extraction;
     std::uint64_t timing_seq = 0;  ///< TimingLog row
+    bool timed = false;            ///< has a TimingLog row (not the state published at shutdown)
   };
   /// Counters of one log period (main thread).
   struct Stats {
@@ -77,8 +85,13 @@ class DogmNode {
   };
 
   void onScan(Clock::time_point taken);
+  /// The grid of the filter's current state (and the occupancy view when `view_now` or due);
+  /// `timed`: its times go into the current scan's TimingLog row.
+  /// Returns false when the write was given up.
+  bool publishGrid(bool view_now, bool timed);
+  /// Hands the current state to the extraction worker (objects and markers).
+  void handOffObjects(bool timed);
   void extractAndPublish(Job& job);  ///< worker thread
-  void publishOccupancyIfDue(Clock::time_point now);
   void logStatus();
 
   DogmNodeOptions opt_;
@@ -101,9 +114,13 @@ class DogmNode {
   nav_msgs::msg::OccupancyGrid occupancy_msg_;
   Stats period_, total_;
   dds::LosslessWriteState grid_writes_;
-  Clock::time_point next_log_, next_occupancy_;
-  Clock::duration occupancy_period_{}, log_period_{};
-  bool occupancy_pending_ = false;
+  Clock::time_point next_log_;
+  Clock::duration log_period_{};
+  dogm::OutputSchedule grid_schedule_, occupancy_schedule_;
+  std::int64_t state_stamp_us_ = 0;  ///< scan time of the filter's current state
+  bool grid_behind_ = false;         ///< the current state has not been published as a grid
+  bool objects_behind_ = false;      ///< ... nor handed to the extraction
+  bool view_behind_ = false;         ///< a grid went out after the last occupancy view
 
   // extraction worker (objects_writes_ is read by the main thread after the worker stopped)
   std::mutex worker_stats_mutex_;

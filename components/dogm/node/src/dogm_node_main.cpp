@@ -30,8 +30,17 @@ int main(int argc, char** argv) {
   app.add_option("--domain", o.domain, "DDS domain id (default: ROS_DOMAIN_ID, else 0)");
   app.add_option("--profiles", o.profiles, "Fast DDS XML profiles file");
   app.add_option("--secure", o.secure_dir, rdogm::dds::kSecureOptionHelp);
+  app.add_option("--grid-rate", o.grid_rate_hz,
+                 "override the config's output.grid_rate_hz: rt/dogm/grid at most this often in "
+                 "scan time (0: after every update)")
+      ->check(CLI::Range(0.0, 1000.0));
+  app.add_option("--objects", o.objects,
+                 "override the config's output.objects: objects and markers with each published "
+                 "grid or after every scan")
+      ->check(CLI::IsMember({"with_grid", "every_scan"}));
   app.add_option("--occupancy-rate", o.occupancy_rate_hz,
-                 "rate of rt/dogm/occupancy in Hz (0: after every update)")
+                 "override the config's output.occupancy_rate_hz: rt/dogm/occupancy at most this "
+                 "often, from published grids (0: with every grid)")
       ->check(CLI::Range(0.0, 1000.0));
   app.add_flag("--no-occupancy", o.no_occupancy,
                "do not compute or publish rt/dogm/occupancy (measuring the view's cost)");

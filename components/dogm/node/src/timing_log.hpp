@@ -35,8 +35,11 @@ struct ScanTiming {
 /// lock), the worker writes its fields through workerDone().
 class TimingLog {
  public:
-  /// More rows than can be open at once: the current one + one per hand-off queue slot.
-  static constexpr std::size_t kRing = 8;
+  /// More rows than are open at once: rows stay open from the oldest scan whose objects are
+  /// still being extracted to the current scan, i.e. (hand-off queue slots + 1) × the scans per
+  /// published state (about 5 for five radars at 98 scans/s and a 20 Hz grid). A row still open
+  /// when the ring is full goes out as it is.
+  static constexpr std::size_t kRing = 256;
 
   bool open(const std::string& path) {
     file_ = std::fopen(path.c_str(), "w");

@@ -158,6 +158,22 @@ struct ComputeParams {
   int threads = 1;
 };
 
+/// Which scans' objects dogm_node publishes.
+enum class ObjectsCadence { kWithGrid, kEveryScan };
+const char* objectsCadenceName(ObjectsCadence c);
+
+/// dogm_node's publication cadence, in scan time (the scans' timestamps, so a replay faster than
+/// real time publishes the same states). The filter runs every step for every scan whatever these
+/// say; dogm_eval scores every scan.
+struct OutputParams {
+  /// rt/dogm/grid at most this often; 0 = after every update (rdogm::dogm::OutputSchedule).
+  double grid_rate_hz = 20.0;
+  /// kWithGrid: the objects (and markers) of each published grid only; kEveryScan: of every scan.
+  ObjectsCadence objects = ObjectsCadence::kWithGrid;
+  /// rt/dogm/occupancy at most this often, from published grids; 0 = with every published grid.
+  double occupancy_rate_hz = 2.0;
+};
+
 struct DogmParams {
   Mode mode = Mode::kRadarCentric;
   GridParams grid;
@@ -169,6 +185,7 @@ struct DogmParams {
   PredictionParams prediction;
   TimeParams time;
   ComputeParams compute;
+  OutputParams output;
 
   /// The shipped values (config/dogm.yaml), radar-centric mode.
   static DogmParams defaults();
