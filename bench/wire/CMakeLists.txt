@@ -12,7 +12,7 @@ target_compile_options(dogm_wire_bench PRIVATE ${RDOGM_WARNINGS})
 target_compile_definitions(dogm_wire_bench PRIVATE RDOGM_CONFIG_DIR="${RDOGM_CONFIG_DIR}"
                            RDOGM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # It starts these processes (from its own bin folder).
-add_dependencies(dogm_wire_bench dogm_node static_map_exporter dogm_sim)
+add_dependencies(dogm_wire_bench dogm_node static_map_exporter dogm_sim dogm_recorder)
 
 # Smoke test: 3 s per transport with the views on; asserts zero loss and reported latencies (the
 # exit code), never a time. Domain 80 (docs/dds.md); ctest runs inside scripts/netns.sh.

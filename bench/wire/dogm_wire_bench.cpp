@@ -9,7 +9,10 @@
 // grid delivery. Scans come from a deterministic synthetic street at the paper's scale (five
 // radars, about 1000 detections per cycle of five scans; synthetic_scene.hpp) or from a dogm_sim
 // dataset (urban scenario, the paper's five radars) read with the project's RadarScenes reader;
-// they are written at --rate scans per second (each gives one grid).
+// they are written at --rate scans per second. Each gives one grid (dogm_node --grid-rate 0), or
+// with --grid-rate the node publishes the states its OutputSchedule picks, and the bench expects
+// exactly those. --with-recorder adds dogm_recorder as a fourth process; CPU and RSS of every
+// process are reported.
 //
 // Exit code 0 when every run delivered every grid and reported latencies, 1 otherwise, 2 for bad
 // arguments or inputs. Run it inside scripts/netns.sh (DDS on loopback only).
@@ -196,6 +199,32 @@ double cpuSeconds(pid_t pid) {
   return (utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
 }
 
+/// Resident set size of a running process in MiB (/proc/PID/status VmRSS), or -1.
+double rssMiB(pid_t pid) {
+  std::ifstream in(pid > 0 ? "/proc/" + std::to_string(pid) + "/status" : "/proc/self/status");
+  std::string key;
+  while (in >> key) {
+    if (key == "VmRSS:") {
+      double kib = 0;
+      in >> kib;
+      return kib / 1024.0;
+    }
+    in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+  }
+  return -1;
+}
+
+/// RSS of one process over a run: after the warm-up, at the end, the largest sample.
+struct RssTrack {
+  double after_warmup = -1, end = -1, max = -1;
+  void sample(double v, bool warm) {
+    if (v < 0) return;
+    if (warm && after_warmup < 0) after_warmup = v;
+    end = v;
+    max = std::max(max, v);
+  }
+};
+
 double selfCpuSeconds() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
@@ -225,7 +254,8 @@ struct Options {
   std::string source = "synthetic";
   int detections_per_cycle = 1000;
   int moving_targets = 2;
-  std::string bin_dir, node, exporter, sim;
+  std::string bin_dir, node, exporter, sim, recorder;
+  bool with_recorder = false;  ///< dogm_recorder scores the run (sim or dataset source)
   std::string dataset, sequence = "sequence_1";
   bool dataset_given = false;
   std::string scenario = "urban", sensors = "paper";
@@ -389,6 +419,10 @@ struct RunResult {
   std::size_t octomap_received = 0, octomap_bytes = 0;
   Summary octomap_age;
   double node_cpu = -1, exporter_cpu = -1, bench_cpu = -1;  // percent of one core
+  double recorder_cpu = -1;
+  int recorder_exit = 0;
+  RssTrack node_rss, exporter_rss, recorder_rss, bench_rss;  // MiB
+  Summary write_lateness;  ///< scan write() start after its due time, ms
   int node_exit = 0, exporter_exit = 0;
   std::string node_status;  // last status line of the node
   bool ok = false;
@@ -452,6 +486,14 @@ RunResult runOne(const Options& opt, const Transport& tr, const std::string& vie
                      work / (tag + "_exporter.log"));
   }
 
+  Child recorder;
+  if (opt.with_recorder) {
+    recorder = spawn(
+        {opt.recorder, "--dataset", opt.dataset, "--sequence", opt.sequence, "--out",
+         (work / (tag + "_recorder")).string(), "--domain", domain_arg, "--profiles", tr.profiles},
+        work / (tag + "_recorder.log"));
+  }
+
   std::unordered_map<std::int64_t, std::size_t> index_of;
   for (std::size_t k = 0; k < scans.size(); ++k) index_of[scans[k].stamp_us] = k;
   // The scans whose grid and objects the node publishes while it runs (the node's own rule on
@@ -505,16 +547,20 @@ RunResult runOne(const Options& opt, const Transport& tr, const std::string& vie
     bool children_alive = true;
     const bool matched = rdogm::dds::detail::waitUntil(
         [&] {
-          children_alive = alive(node) && (!res.views_on || alive(exporter));
+          children_alive = alive(node) && (!res.views_on || alive(exporter)) &&
+                           (!opt.with_recorder || alive(recorder));
           return !children_alive ||
                  (scan_writer.matchedReaders() >= 1 && grid_reader.matchedWriters() >= 1 &&
+                  (!opt.with_recorder ||
+                   readFile(recorder.log).find("ready") != std::string::npos) &&
                   objects_reader.matchedWriters() >= 1 &&
                   (!res.views_on || (occupancy_reader->matchedWriters() >= 1 &&
                                      octomap_reader->matchedWriters() >= 1)));
         },
         std::chrono::seconds(30));
     if (!children_alive) {
-      const Child& dead = node.pid <= 0 ? node : exporter;
+      const Child& dead =
+          node.pid <= 0 ? node : (exporter.pid <= 0 && res.views_on ? exporter : recorder);
       std::string first;
       std::ifstream log(dead.log);
       std::getline(log, first);
@@ -530,8 +576,26 @@ RunResult runOne(const Options& opt, const Transport& tr, const std::string& vie
       res.load_before = loadAverage();
       node_cpu0 = cpuSeconds(node.pid);
       if (res.views_on) exporter_cpu0 = cpuSeconds(exporter.pid);
+      double recorder_cpu0 = opt.with_recorder ? cpuSeconds(recorder.pid) : 0;
       bench_cpu0 = selfCpuSeconds();
       stream_start = Clock::now();
+      // RSS of every process once a second, on a thread of its own.
+      std::atomic<bool> sampling{true};
+      std::thread sampler([&] {
+        const auto warm = stream_start + std::chrono::duration_cast<Clock::duration>(
+                                             std::chrono::duration<double>(opt.warmup_s));
+        while (sampling) {
+          const bool w = Clock::now() >= warm;
+          res.node_rss.sample(rssMiB(node.pid), w);
+          if (res.views_on) res.exporter_rss.sample(rssMiB(exporter.pid), w);
+          if (opt.with_recorder) res.recorder_rss.sample(rssMiB(recorder.pid), w);
+          res.bench_rss.sample(rssMiB(0), w);
+          for (int i = 0; i < 10 && sampling; ++i) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(100));
+          }
+        }
+      });
+      std::vector<double> lateness;
       const auto period = std::chrono::duration<double>(opt.rate_hz > 0 ? 1.0 / opt.rate_hz : 0);
       rdogm::dds::LosslessWriteState scan_writes(rdogm::dds::LosslessPolicy{kName});
       for (std::size_t k = 0; k < scans.size() && !rdogm::dds::shutdownRequested(); ++k) {
@@ -543,11 +607,11 @@ RunResult runOne(const Options& opt, const Transport& tr, const std::string& vie
         const auto due = stream_start + std::chrono::duration_cast<Clock::duration>(offset);
         std::this_thread::sleep_until(due);
         t_write[k] = nowNs();
-        if (ms(t_write[k] -
-               std::chrono::duration_cast<std::chrono::nanoseconds>(due.time_since_epoch())
-                   .count()) > 5.0) {
-          ++res.late_writes;
-        }
+        const double late_ms = ms(
+            t_write[k] -
+            std::chrono::duration_cast<std::chrono::nanoseconds>(due.time_since_epoch()).count());
+        lateness.push_back(late_ms);
+        if (late_ms > 5.0) ++res.late_writes;
         if (scan_writes.write(scan_writer, scans[k].msg) != rdogm::dds::WriteOutcome::kWritten) {
           break;
         }
@@ -570,14 +634,23 @@ RunResult runOne(const Options& opt, const Transport& tr, const std::string& vie
         const double ec = cpuSeconds(exporter.pid);
         if (ec >= 0) res.exporter_cpu = 100.0 * (ec - exporter_cpu0) / res.stream_s;
       }
+      if (opt.with_recorder) {
+        const double rc = cpuSeconds(recorder.pid);
+        if (rc >= 0) res.recorder_cpu = 100.0 * (rc - recorder_cpu0) / res.stream_s;
+      }
       res.bench_cpu = 100.0 * (selfCpuSeconds() - bench_cpu0) / res.stream_s;
       res.load_after = loadAverage();
+      sampling = false;
+      sampler.join();
+      res.write_lateness = summarize(lateness);
     }
     // Stop the node while our readers are still there (it waits for their acknowledgements).
     if (node.pid > 0) kill(node.pid, SIGINT);
     res.node_exit = waitChild(node, std::chrono::seconds(30));
     if (exporter.pid > 0) kill(exporter.pid, SIGINT);
     res.exporter_exit = waitChild(exporter, std::chrono::seconds(30));
+    if (recorder.pid > 0) kill(recorder.pid, SIGINT);
+    res.recorder_exit = waitChild(recorder, std::chrono::seconds(120));
   }
   res.node_status = lastStatusLine(work / (tag + "_node.log"));
   if (!res.problem.empty()) return res;
@@ -702,13 +775,15 @@ RunResult runOne(const Options& opt, const Transport& tr, const std::string& vie
   }
 
   res.ok = res.sent == scans.size() && res.lost == 0 && res.objects_received >= res.expected &&
-           res.e2e.n > 0 && res.node_exit == 0 && (!res.views_on || res.exporter_exit == 0);
+           res.e2e.n > 0 && res.node_exit == 0 && (!res.views_on || res.exporter_exit == 0) &&
+           (!opt.with_recorder || res.recorder_exit == 0);
   if (!res.ok) {
     std::ostringstream why;
     why << "sent " << res.sent << "/" << scans.size() << ", grids expected " << res.expected
         << ", grids lost " << res.lost << ", objects received " << res.objects_received
         << ", latencies " << res.e2e.n << ", dogm_node exit " << res.node_exit;
     if (res.views_on) why << ", exporter exit " << res.exporter_exit;
+    if (opt.with_recorder) why << ", recorder exit " << res.recorder_exit;
     res.problem = why.str();
   }
   return res;
@@ -797,6 +872,15 @@ void printReport(const std::vector<RunResult>& runs) {
         r.objects_received, r.grid_bytes, r.mean_detections, r.mean_particles, r.occupancy_bytes,
         r.octomap_bytes, r.behind, r.e2e.n, r.late_writes, r.load_before.c_str(),
         r.load_after.c_str(), r.ok ? "" : "  FAILED: ", r.ok ? "" : r.problem.c_str());
+    std::printf(
+        "%s/%s: scan write lateness median %.2f ms, p99 %.2f ms, max %.2f ms; grids expected "
+        "%zu; recorder CPU %.0f %%; RSS MiB after warm-up -> end (max): node %.0f -> %.0f (%.0f), "
+        "exporter %.0f -> %.0f (%.0f), recorder %.0f -> %.0f (%.0f), bench %.0f -> %.0f (%.0f)\n",
+        r.transport.c_str(), r.views.c_str(), r.write_lateness.median, r.write_lateness.p99,
+        r.write_lateness.max, r.expected, r.recorder_cpu, r.node_rss.after_warmup, r.node_rss.end,
+        r.node_rss.max, r.exporter_rss.after_warmup, r.exporter_rss.end, r.exporter_rss.max,
+        r.recorder_rss.after_warmup, r.recorder_rss.end, r.recorder_rss.max,
+        r.bench_rss.after_warmup, r.bench_rss.end, r.bench_rss.max);
   }
   std::fflush(stdout);
 }
@@ -836,7 +920,16 @@ Json toJson(const RunResult& r) {
                     {"max_bytes", r.octomap_bytes},
                     {"age_ms", toJson(r.octomap_age)}};
   }
+  const auto rss = [](const RssTrack& t) {
+    return Json{{"after_warmup", t.after_warmup}, {"end", t.end}, {"max", t.max}};
+  };
+  j["rss_mib"] = {{"dogm_node", rss(r.node_rss)},
+                  {"static_map_exporter", rss(r.exporter_rss)},
+                  {"dogm_recorder", rss(r.recorder_rss)},
+                  {"bench", rss(r.bench_rss)}};
+  j["scan_write_lateness_ms"] = toJson(r.write_lateness);
   j["cpu_percent"] = {{"dogm_node", r.node_cpu},
+                      {"dogm_recorder", r.recorder_cpu},
                       {"static_map_exporter", r.views_on ? Json(r.exporter_cpu) : Json()},
                       {"bench", r.bench_cpu}};
   j["load_average"] = {{"before", r.load_before}, {"after", r.load_after}};
@@ -887,6 +980,9 @@ int main(int argc, char** argv) {
                  "folder of dogm_node, static_map_exporter and dogm_sim (default: this binary's)");
   app.add_option("--node", opt.node, "dogm_node executable (default: BIN_DIR/dogm_node)");
   app.add_option("--exporter", opt.exporter, "static_map_exporter executable");
+  app.add_flag("--with-recorder", opt.with_recorder,
+               "dogm_recorder scores each run as a fourth process (source sim or --dataset)");
+  app.add_option("--recorder", opt.recorder, "dogm_recorder executable");
   app.add_option("--sim", opt.sim, "dogm_sim executable (used when --dataset is not given)");
   app.add_option("--source", opt.source,
                  "synthetic: a deterministic street at the paper's scale; sim: a dogm_sim "
@@ -963,6 +1059,7 @@ int main(int argc, char** argv) {
   if (opt.node.empty()) opt.node = bin + "/dogm_node";
   if (opt.exporter.empty()) opt.exporter = bin + "/static_map_exporter";
   if (opt.sim.empty()) opt.sim = bin + "/dogm_sim";
+  if (opt.recorder.empty()) opt.recorder = bin + "/dogm_recorder";
   const bool any_views = std::find(opt.views.begin(), opt.views.end(), "on") != opt.views.end();
   int domain = 0;
   std::vector<Transport> transports;
@@ -978,6 +1075,10 @@ int main(int argc, char** argv) {
     opt.dataset_given = !opt.dataset.empty();
     if (opt.dataset_given) opt.source = "sim";
     if (opt.source == "sim" && opt.dataset.empty()) executable(opt.sim, "--sim");
+    if (opt.with_recorder) {
+      if (opt.source != "sim") throw BadInput("--with-recorder: needs --source sim or --dataset");
+      executable(opt.recorder, "--recorder");
+    }
   } catch (const std::exception& e) {
     return fail(e.what());
   }
