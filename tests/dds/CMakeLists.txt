@@ -30,3 +30,5 @@ if(RDOGM_CYCLONE_TESTS)
     RDOGM_TEST_BIN_DIR="${CMAKE_BINARY_DIR}/tests")
   add_dependencies(test_dds_cyclone_interop cyclone_occupancy_reader)
 endif()
+rdogm_add_gtest(test_dds_link_emulation SOURCES link_emulation_test.cpp LIBS rdogm_dds rdogm_msgs
+                ENV RDOGM_TEST_DOMAIN=16 TIMEOUT 120 LABELS dds)

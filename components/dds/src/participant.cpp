@@ -1,5 +1,8 @@
 #include "rdogm/dds/participant.hpp"
 
+#include <cstdio>
+#include <mutex>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -7,6 +10,8 @@
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+
+#include "rdogm/dds/link_emulation.hpp"
 
 #ifndef RDOGM_CONFIG_DIR
 #define RDOGM_CONFIG_DIR "config"
@@ -127,6 +132,13 @@ Participant::Participant(const ParticipantOptions& options) : domain_id_(options
     }
   }
   qos.name(options.name);
+  if (const std::string link = applyLinkEmulationFromEnvironment(qos); !link.empty()) {
+    static std::once_flag said;
+    std::call_once(said, [&] {
+      std::fprintf(stderr, "%s: DDS link emulation on (RDOGM_DDS_LINK_EMULATION=%s)\n",
+                   options.name.c_str(), link.c_str());
+    });
+  }
   if (!options.security_dir.empty()) {
     applySecurity(options.security_dir, qos);
   }
