@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <mutex>
 #include <thread>
@@ -30,7 +31,17 @@ TEST(LinkEmulation, ParsesItsSpecAndRefusesBadParts) {
   EXPECT_DOUBLE_EQ(l.delay_s, 0.002);
   EXPECT_EQ(l.seed, 7u);
   EXPECT_DOUBLE_EQ(rdogm::dds::parseLinkEmulation("").loss, 0.0);
-  for (const char* bad : {"loss=1", "loss=-0.1", "loss=x", "delay_ms=", "jitter=1", "loss"}) {
+  EXPECT_EQ(rdogm::dds::parseLinkEmulation("mtu=9000").mtu_bytes, 9000);
+  // Per-frame loss: a datagram is lost when one of its IPv4 fragments is (1480 bytes each at
+  // MTU 1500): 1 % per frame is 1 % for a small datagram and 36 % for a 64 KB one.
+  rdogm::dds::LinkEmulation one;
+  one.loss = 0.01;
+  EXPECT_NEAR(rdogm::dds::datagramLoss(one, 1000), 0.01, 1e-12);
+  EXPECT_NEAR(rdogm::dds::datagramLoss(one, 1472), 0.01, 1e-12);
+  EXPECT_NEAR(rdogm::dds::datagramLoss(one, 1473), 1.0 - 0.99 * 0.99, 1e-12);
+  EXPECT_NEAR(rdogm::dds::datagramLoss(one, 65000), 1.0 - std::pow(0.99, 44), 1e-12);
+  for (const char* bad :
+       {"loss=1", "loss=-0.1", "loss=x", "delay_ms=", "jitter=1", "loss", "mtu=100"}) {
     try {
       rdogm::dds::parseLinkEmulation(bad);
       ADD_FAILURE() << bad << " accepted";
@@ -44,7 +55,7 @@ TEST(LinkEmulation, ReliableStreamOverALossyDelayedLinkLosesNothingAndIsDelayed)
   eprosima::fastrtps::LibrarySettingsAttributes lib;
   lib.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
   eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(lib);
-  ASSERT_EQ(setenv("RDOGM_DDS_LINK_EMULATION", "loss=0.05,delay_ms=20,seed=3", 1), 0);
+  ASSERT_EQ(setenv("RDOGM_DDS_LINK_EMULATION", "loss=0.01,delay_ms=20,seed=3", 1), 0);
 
   rdogm::dds::ParticipantOptions o;
   o.domain_id = rdogm::test::testDomain();
@@ -102,8 +113,8 @@ TEST(LinkEmulation, ReliableStreamOverALossyDelayedLinkLosesNothingAndIsDelayed)
   std::printf("[ numbers  ] %llu datagrams, %llu dropped (%.1f %%), first sample after %.1f ms\n",
               static_cast<unsigned long long>(c.received),
               static_cast<unsigned long long>(c.dropped), 100.0 * share, min_ms);
-  EXPECT_GT(share, 0.02);
-  EXPECT_LT(share, 0.10);
+  EXPECT_GT(share, 0.01);
+  EXPECT_LT(share, 0.12);
   unsetenv("RDOGM_DDS_LINK_EMULATION");
 }
 

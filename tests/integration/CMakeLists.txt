@@ -14,3 +14,14 @@ if(TARGET dogm_recorder AND TARGET static_map_exporter AND TARGET dogm_eval)
   add_dependencies(test_integration_pipeline dogm_sim dogm_bridge dogm_node dogm_recorder
                    static_map_exporter dogm_eval)
 endif()
+
+# The pipeline across three hosts (network namespaces on a virtual switch, UDP, emulated 1 % loss
+# and 2 ms delay): tests/integration/across_hosts.sh. Needs (namespace) root: ctest runs inside
+# scripts/netns.sh. Serial: it measures whether the replay keeps real time.
+if(TARGET dogm_recorder AND TARGET static_map_exporter AND TARGET dogm_bridge)
+  add_test(NAME test_integration_across_hosts
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/across_hosts.sh ${CMAKE_BINARY_DIR}/bin
+                   ${RDOGM_CONFIG_DIR} 90)
+  set_tests_properties(test_integration_across_hosts PROPERTIES
+    TIMEOUT 300 LABELS "integration;dds" RUN_SERIAL TRUE)
+endif()

@@ -1,7 +1,9 @@
 #include "rdogm/dds/link_emulation.hpp"
 
 #include <atomic>
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <cstdlib>
 #include <deque>
@@ -78,7 +80,7 @@ class EmulatedLinkTransport : public fr::ChainingTransport {
     ++g_received;
     std::unique_lock<std::mutex> lock(mutex_);
     if (stop_ || closing_.count(local_locator) > 0) return;  // the channel is going away
-    if (link_.loss > 0 && uniform_(rng_) < link_.loss) {
+    if (link_.loss > 0 && uniform_(rng_) < datagramLoss(link_, receive_buffer_size)) {
       ++g_dropped;
       return;
     }
@@ -171,6 +173,13 @@ fr::TransportInterface* EmulatedLinkDescriptor::create_transport() const {
 
 }  // namespace
 
+double datagramLoss(const LinkEmulation& link, std::size_t payload_bytes) {
+  // IPv4: 20-byte header per fragment, fragment payloads a multiple of 8; UDP adds 8 bytes.
+  const std::size_t per_fragment = static_cast<std::size_t>((link.mtu_bytes - 20) / 8 * 8);
+  const std::size_t fragments = (payload_bytes + 8 + per_fragment - 1) / per_fragment;
+  return 1.0 - std::pow(1.0 - link.loss, static_cast<double>(std::max<std::size_t>(1, fragments)));
+}
+
 LinkEmulation parseLinkEmulation(const std::string& spec) {
   LinkEmulation link;
   std::stringstream parts(spec);
@@ -191,11 +200,14 @@ LinkEmulation parseLinkEmulation(const std::string& spec) {
     } else if (key == "delay_ms") {
       if (!(v >= 0.0 && v <= 10000.0)) refuse(spec, "delay_ms must be in [0, 10000]");
       link.delay_s = v * 1e-3;
+    } else if (key == "mtu") {
+      if (!(v >= 576.0 && v <= 65535.0)) refuse(spec, "mtu must be in [576, 65535]");
+      link.mtu_bytes = static_cast<int>(v);
     } else if (key == "seed") {
       if (!(v >= 0.0 && v < 1.8e19)) refuse(spec, "seed must be a non-negative integer");
       link.seed = static_cast<std::uint64_t>(v);
     } else {
-      refuse(spec, "unknown key '" + key + "' (loss, delay_ms, seed)");
+      refuse(spec, "unknown key '" + key + "' (loss, delay_ms, mtu, seed)");
     }
   }
   return link;
