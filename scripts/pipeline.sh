@@ -56,7 +56,8 @@ if [ "${RDOGM_NO_NETNS:-0}" != "1" ]; then
   export RDOGM_NO_NETNS=1
   exec bash "$root/scripts/netns.sh" bash "${BASH_SOURCE[0]}" --dataset "$dataset" \
     ${sequence:+--sequence "$sequence"} ${scene:+--scene "$scene"} --out "$out" --mode "$mode" --domain "$domain" --rate "$rate" \
-    $([ "$render" = 1 ] || echo --no-render) ${secure:+--secure "$secure"}
+    $([ "$render" = 1 ] || echo --no-render) ${secure:+--secure "$secure"} \
+    $([ "$live" = 0 ] || echo --live)
 fi
 
 bin="${RDOGM_BIN:-$root/build/bin}"
