@@ -282,6 +282,30 @@ void BM_Step_Resample(benchmark::State& st) {
   }
   st.counters["particles"] = static_cast<double>(in.particles.size());
 }
+// The floor of one scan update: read and write the per-cell state (four probabilities, three
+// history counters) of exactly the cells that scan measures (its measurement grid, paper scale),
+// with a trivial update (the states renormalised), in the order the ISM lists them.
+void BM_MeasuredCellsFloor_Paper(benchmark::State& st) {
+  StepInput in;
+  CellGrid& g = in.grid;
+  for (auto _ : st) {
+    for (std::size_t k = 0; k < in.meas.size(); ++k) {
+      const int c = in.meas.cell[k];
+      const float u = g.p_unknown[c], f = g.p_free[c], s = g.p_static[c], d = g.p_dynamic[c];
+      const float inv = 1.0f / (u + f + s + d);
+      g.p_unknown[c] = u * inv;
+      g.p_free[c] = f * inv;
+      g.p_static[c] = s * inv;
+      g.p_dynamic[c] = d * inv;
+      g.free_run[c] = static_cast<std::uint8_t>(g.free_run[c] + 1);
+      g.static_run[c] = static_cast<std::uint8_t>(g.static_run[c] ^ 1);
+      g.free_before[c] = g.free_run[c];
+    }
+    benchmark::DoNotOptimize(g.p_dynamic.data());
+    benchmark::ClobberMemory();
+  }
+  st.counters["measured_cells"] = static_cast<double>(in.meas.size());
+}
 void BM_Step_Snapshot(benchmark::State& st) {
   Fixture f(100.0, kPaperTargets, 1000);
   GridSnapshot snap;
@@ -322,6 +346,7 @@ BENCHMARK(BM_Cycle_Paper_Threads2)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Pipeline_Paper)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GridStateCopy_Paper)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MeasuredCellsFloor_Paper)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Step_Prediction)->UseManualTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Step_IsmGroup)->UseManualTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Step_StateGroup)->UseManualTime()->Unit(benchmark::kMillisecond);

@@ -95,8 +95,10 @@ DogmNode::DogmNode(const DogmNodeOptions& options)
   worker_ = std::make_unique<OrderedWorker<Job>>(kExtractionQueue,
                                                  [this](Job& job) { extractAndPublish(job); });
   const auto rate = [](double hz) {
-    return hz > 0 ? std::to_string(hz).substr(0, std::to_string(hz).find('.') + 2) + " Hz"
-                  : std::string("every update");
+    if (hz <= 0) return std::string("every update");
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g Hz", hz);
+    return std::string(buf);
   };
   std::fprintf(stderr,
                "dogm_node: mode %s, grid %d x %d at %.2f m, domain %d, output: grid %s, objects "
