@@ -23,12 +23,15 @@ rate="${RDOGM_TEST_PLAY_RATE:-1}"
 work="$(mktemp -d /tmp/rdogm_across_hosts_XXXXXX)"
 subnet=10.213.0
 holders=()
+children=()
 cleanup() {
+  for p in "${children[@]}"; do kill -9 "$p" 2>/dev/null || true; done
   for p in "${holders[@]}"; do kill -9 "$p" 2>/dev/null || true; wait "$p" 2>/dev/null || true; done
   ip link del rdogm_sw0 2>/dev/null || true
   [ "${KEEP:-0}" = 1 ] || rm -rf "$work"
 }
 trap cleanup EXIT
+trap 'exit 1' INT TERM
 fail() { echo "across_hosts: FAIL: $*" >&2; for f in "$work"/*.log; do echo "== $f" >&2; tail -5 "$f" >&2; done; exit 1; }
 
 # ---- three hosts on a switch ----------------------------------------------------------------
@@ -72,12 +75,15 @@ on() { local host="$1"; shift; exec nsenter -t "$host" -n "$@"; }
 # shellcheck disable=SC2154
 on "$host_c" "$bin/static_map_exporter" --out "$work/map.bt" "${dds[@]}" >"$work/exporter.log" 2>&1 &
 exporter=$!
+children+=("$exporter")
 on "$host_c" "$bin/dogm_recorder" --dataset "$work/ds" --sequence sequence_1 --out "$work/rec" \
   "${dds[@]}" >"$work/recorder.log" 2>&1 &
 recorder=$!
+children+=("$recorder")
 # shellcheck disable=SC2154
 on "$host_b" "$bin/dogm_node" "${dds[@]}" --log-period 1 >"$work/node.log" 2>&1 &
 node=$!
+children+=("$node")
 for _ in $(seq 600); do
   grep -q ready "$work/recorder.log" 2>/dev/null && break
   kill -0 "$recorder" 2>/dev/null || fail "dogm_recorder ended"
@@ -106,6 +112,7 @@ stop() {
 stop "$node" dogm_node
 stop "$recorder" dogm_recorder
 stop "$exporter" static_map_exporter
+children=()  # reaped: their pids are not theirs any more
 
 # ---- checks ---------------------------------------------------------------------------------
 published=$(grep -o 'done: [0-9]*' "$work/bridge.log" | grep -o '[0-9]*$')
