@@ -32,10 +32,16 @@ cleanup() {
 }
 trap cleanup EXIT
 trap 'exit 1' INT TERM
-fail() { echo "across_hosts: FAIL: $*" >&2; for f in "$work"/*.log; do echo "== $f" >&2; tail -5 "$f" >&2; done; exit 1; }
+fail() { echo "across_hosts: FAIL: $*" >&2; for f in "$work"/*.log; do [ -f "$f" ] || continue; echo "== $f" >&2; tail -5 "$f" >&2; done; exit 1; }
 
 # ---- three hosts on a switch ----------------------------------------------------------------
-ip link add rdogm_sw0 type bridge
+# Never on the machine's own network: only inside a namespace of its own (scripts/netns.sh).
+# The namespace it starts in must have loopback only (what scripts/netns.sh makes).
+if ip -o link show | awk -F': ' '{print $2}' | grep -v -x lo | grep -q .; then
+  fail "refusing to run beside real interfaces: run ctest inside scripts/netns.sh (loopback only)"
+fi
+ip link add rdogm_sw0 type bridge 2>/dev/null ||
+  fail "cannot create a network bridge: needs root in a network namespace of its own (run ctest inside scripts/netns.sh, as scripts/test.sh does)"
 ip link set rdogm_sw0 up
 i=0
 for h in a b c; do
