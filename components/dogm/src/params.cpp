@@ -5,8 +5,10 @@
 #include "rdogm/common/config.hpp"
 
 #include <cmath>
+#include <initializer_list>
 #include <set>
 #include <sstream>
+#include <utility>
 
 namespace rdogm::dogm {
 
@@ -73,6 +75,26 @@ constexpr const char* kConfig = "dogm config";
   throw ConfigError(kConfig, "", key, problem);
 }
 
+/// Reads the name of an enumerated value at `key` of `m` into `value` (kept when the key is
+/// absent); a name outside `names` is refused with the list of the accepted ones.
+template <typename E>
+void getEnum(config::Section& m, const std::string& key,
+             std::initializer_list<std::pair<const char*, E>> names, E& value) {
+  std::string s, accepted;
+  for (const auto& [name, v] : names) {
+    if (v == value) s = name;
+    accepted += (accepted.empty() ? "" : ", ") + std::string(name);
+  }
+  m.get(key, s);
+  for (const auto& [name, v] : names) {
+    if (s == name) {
+      value = v;
+      return;
+    }
+  }
+  m.fail(key, "'" + s + "' is not one of " + accepted);
+}
+
 }  // namespace
 
 DogmParams DogmParams::fromYaml(const YAML::Node& root) {
@@ -83,40 +105,22 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root) {
 DogmParams DogmParams::fromYaml(const YAML::Node& root, const config::Source& source) {
   DogmParams p = defaults();
   config::Section r(root, source);
-  std::string mode_s = modeName(p.mode);
-  r.get("mode", mode_s);
-  if (mode_s == "radar_centric") {
-    p.applyMode(Mode::kRadarCentric);
-  } else if (mode_s == "hsbof_rs") {
-    p.applyMode(Mode::kHsbofRs);
-  } else {
-    r.fail("mode", "'" + mode_s + "' is not one of radar_centric, hsbof_rs");
-  }
+  Mode mode = p.mode;
+  getEnum(r, "mode", {{"radar_centric", Mode::kRadarCentric}, {"hsbof_rs", Mode::kHsbofRs}}, mode);
+  p.applyMode(mode);
 
   {  // explicit per-modification switches override the mode preset
     config::Section m = r.sub("modifications");
-    std::string ism_s = ismName(p.ism.type);
-    m.get("ism", ism_s);
-    if (ism_s == "radar_fov") {
-      p.ism.type = IsmType::kRadarFov;
-    } else if (ism_s == "ray_cast") {
-      p.ism.type = IsmType::kRayCast;
-    } else {
-      m.fail("ism", "'" + ism_s + "' is not one of radar_fov, ray_cast");
-    }
+    getEnum(m, "ism", {{"radar_fov", IsmType::kRadarFov}, {"ray_cast", IsmType::kRayCast}},
+            p.ism.type);
     m.get("rcs_weighting", p.state.rcs_weighting);
     m.get("measurement_correction", p.correction.enabled);
     m.get("false_static_detection", p.dynablox.enabled);
     m.get("range_rate_particle_sampling", p.particles.range_rate_sampling);
-    std::string scheme_s = particleSchemeName(p.particles.scheme);
-    m.get("particles", scheme_s);
-    if (scheme_s == "dynamic_cells") {
-      p.particles.scheme = ParticleScheme::kDynamicCells;
-    } else if (scheme_s == "global_budget") {
-      p.particles.scheme = ParticleScheme::kGlobalBudget;
-    } else {
-      m.fail("particles", "'" + scheme_s + "' is not one of dynamic_cells, global_budget");
-    }
+    getEnum(m, "particles",
+            {{"dynamic_cells", ParticleScheme::kDynamicCells},
+             {"global_budget", ParticleScheme::kGlobalBudget}},
+            p.particles.scheme);
     m.finish();
   }
   {
@@ -228,15 +232,9 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root, const config::Source& so
   {
     config::Section m = r.sub("output");
     m.get("grid_rate_hz", p.output.grid_rate_hz);
-    std::string objects_s = objectsCadenceName(p.output.objects);
-    m.get("objects", objects_s);
-    if (objects_s == "with_grid") {
-      p.output.objects = ObjectsCadence::kWithGrid;
-    } else if (objects_s == "every_scan") {
-      p.output.objects = ObjectsCadence::kEveryScan;
-    } else {
-      m.fail("objects", "'" + objects_s + "' is not one of with_grid, every_scan");
-    }
+    getEnum(m, "objects",
+            {{"with_grid", ObjectsCadence::kWithGrid}, {"every_scan", ObjectsCadence::kEveryScan}},
+            p.output.objects);
     m.get("occupancy_rate_hz", p.output.occupancy_rate_hz);
     m.finish();
   }
