@@ -143,7 +143,7 @@ void DogmNode::extractAndPublish(Job& job) {
   }
 }
 
-bool DogmNode::publishGrid(bool view_now, bool timed) {
+void DogmNode::publishGrid(bool view_now, bool timed) {
   ScanTiming scratch;
   ScanTiming& tm = timed ? timing_.current() : scratch;
   pipeline_->filter().snapshot(snapshot_);
@@ -160,13 +160,16 @@ bool DogmNode::publishGrid(bool view_now, bool timed) {
   view_behind_ = true;
   // The occupancy view is a view of the same grid: out before the objects as well.
   if (occupancy_writer_ && (occupancy_schedule_.due(state_stamp_us_) || view_now)) {
-    convert::toOccupancyGrid(snapshot_, occupancy_msg_);
-    occupancy_writer_->write(occupancy_msg_);
+    publishView();
     if (timing_.enabled()) tm.occupancy_written = steadyNs(Clock::now());
-    view_behind_ = false;
   }
   if (delivered) ++period_.grids;
-  return delivered;
+}
+
+void DogmNode::publishView() {
+  convert::toOccupancyGrid(snapshot_, occupancy_msg_);
+  occupancy_writer_->write(occupancy_msg_);
+  view_behind_ = false;
 }
 
 void DogmNode::handOffObjects(bool timed) {
@@ -290,8 +293,7 @@ void DogmNode::spin() {
     publishGrid(true, false);  // not a scan's row of the timing log
     if (objects_behind_) handOffObjects(false);
   } else if (occupancy_writer_ && view_behind_) {
-    convert::toOccupancyGrid(snapshot_, occupancy_msg_);
-    occupancy_writer_->write(occupancy_msg_);
+    publishView();
   }
   timing_.flush();
   worker_->stop();  // the queued scans' objects go out, in order

@@ -87,8 +87,9 @@ class DogmNode {
   void onScan(Clock::time_point taken);
   /// The grid of the filter's current state (and the occupancy view when `view_now` or due);
   /// `timed`: its times go into the current scan's TimingLog row.
-  /// Returns false when the write was given up.
-  bool publishGrid(bool view_now, bool timed);
+  void publishGrid(bool view_now, bool timed);
+  /// The occupancy view of the last published grid (snapshot_).
+  void publishView();
   /// Hands the current state to the extraction worker (objects and markers).
   void handOffObjects(bool timed);
   void extractAndPublish(Job& job);  ///< worker thread
