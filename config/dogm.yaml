@@ -42,9 +42,12 @@ correction:
   velocity_sigma_mps: 0.5       # ... and softness of that step
   range_rate_gate_mps: 0.0      # the particles correct a cell only if their mean velocity along its line of sight is within this of its range rate; 0 = eq. 14 as printed (docs/algorithm.md 8)
 
-multipath:                    # moving detections behind a static surface are mirror images (docs/algorithm.md 23)
+multipath:                    # moving detections behind a static surface with a mover at their mirror image are ghosts (docs/algorithm.md 23)
   static_p_min: 0.0             # P(static) of a cell on the line of sight that makes a surface; 0 = off
   margin_m: 1.0                 # ... at least this far in front of the detection
+  surface_radius_m: 1.0         # the surface's direction: principal axis of the static cells this close to the crossing
+  partner_radius_m: 3.0         # ... and a mover (a moving detection of the scan or a dynamic cell) this close to its mirror image; 0: no mover needed
+  partner_p_dynamic: 0.5        # ... a cell with at least this P(dynamic)
 
 dynablox:
   t_static_cycles: 4      # T_static, paper value ("e.g., 4 cycles")

@@ -394,7 +394,9 @@ if matrix:
       "Under the scattering model recall holds or rises (more points per object) and precision falls where "
       "walls stand near movers: the mirror images of movers behind the walls move coherently with a Doppler "
       "of their own; docs/algorithm.md choice 23 has the measurement (the same seed without the simulated "
-      "ghosts) and a gate for them that is off because it also drops movers seen past small obstacles.")
+      "ghosts) and a multipath test (a mover at the ghost's mirror image across the wall) that gains "
+      "precision under this model but is off: it also drops real movers, and the crossing scenes and urban "
+      "lose a few points under the outline model.")
 def ablation_section():
     mdir = os.path.join(out, "matrix")
     runs = sorted(n for n in os.listdir(mdir) if n.endswith("_paper_radar_centric_" + mseeds[0]))

@@ -258,13 +258,14 @@ TEST(DogmFilter, WallSeenRepeatedlyBecomesStaticAndSpaceBeforeItFree) {
   EXPECT_EQ(f.numParticles(), 0u);         // nothing dynamic, no particles
 }
 
-// multipath.*: a moving detection whose line of sight crosses the static wall is a mirror
-// image and not used; moving ones in front of the wall or beside it, and static ones behind it,
-// are; with the test off every detection is used.
+// multipath.*, here without the partner test: a moving detection whose line of sight crosses the
+// static wall is a mirror image and not used; moving ones in front of the wall or beside it, and
+// static ones behind it, are; with the test off every detection is used.
 TEST(DogmFilter, MovingDetectionsBehindAStaticWallAreTakenAsMultipath) {
   for (const double p_min : {0.0, 0.7}) {
     DogmParams p = DogmParams::defaults();
     p.multipath.static_p_min = p_min;
+    p.multipath.partner_radius_m = 0.0;  // every moving detection behind the wall
     DogmFilter f(p, 1);
     const SensorMount m = frontRadar();
     const EgoState e = ego(0, 0, 0);
@@ -282,6 +283,56 @@ TEST(DogmFilter, MovingDetectionsBehindAStaticWallAreTakenAsMultipath) {
     ASSERT_EQ(r.status, UpdateStatus::kOk);
     EXPECT_EQ(r.detections_multipath, p_min > 0.0 ? 1u : 0u) << "p_min " << p_min;
     EXPECT_EQ(r.detections_used, n_wall + (p_min > 0.0 ? 4u : 5u));
+    EXPECT_EQ(invariantViolation(f), "");
+  }
+}
+
+// multipath.partner_radius_m: a moving detection behind a wall is a ghost only when a mover stands
+// at its mirror image across the wall: a moving detection of the same scan, or dynamic cells of
+// the grid (the car seen in earlier scans, this time only in the mirror). The wall is oblique
+// (y = x - 20), so the mirror needs the wall's direction from its static cells: mirrored along
+// the line of sight instead, the ghost at (24, -6) would land at about (8, -2), 8.5 m from the car
+// at (14, 4).
+TEST(DogmFilter, AGhostNeedsAMoverAtItsMirrorImageAcrossTheWall) {
+  const SensorMount m = frontRadar();
+  const EgoState e = ego(0, 0, 0);
+  const auto wall = segment(e, m, 14.0, -6.0, 26.0, 6.0, 0.2);
+  const auto car = segment(e, m, 13.6, 4.0, 14.4, 4.0, 0.2, 5.0, 5.0);  // its moving returns
+  enum class Car { kNone, kInScan, kInGrid };
+  struct Case {
+    double partner_radius_m;
+    Car car;
+    std::size_t expected_multipath;
+  };
+  for (const Case& k : {Case{0.0, Car::kNone, 2u}, Case{1.5, Car::kInScan, 1u},
+                        Case{1.5, Car::kInGrid, 1u}, Case{1.5, Car::kNone, 0u}}) {
+    DogmParams p = DogmParams::defaults();
+    p.multipath.static_p_min = 0.7;
+    p.multipath.partner_radius_m = k.partner_radius_m;
+    DogmFilter f(p, 1);
+    for (int s = 0; s < 6; ++s) {
+      auto d = wall;
+      if (k.car == Car::kInGrid && s >= 1) d.insert(d.end(), car.begin(), car.end());
+      ASSERT_EQ(f.update(scan(s * kStepUs, m, e, d)).status, UpdateStatus::kOk);
+    }
+    ASSERT_GT(f.cells().p_static[f.geometry().cellIndex(16.05, -3.95)], 0.7f);
+    const float car_dyn = f.cells().p_dynamic[f.geometry().cellIndex(14.05, 4.05)];
+    if (k.car == Car::kInGrid) {
+      ASSERT_GE(car_dyn, 0.5f);
+    } else {
+      ASSERT_LT(car_dyn, 0.5f);
+    }
+    auto d = wall;
+    const std::size_t n_wall = d.size();
+    d.push_back(detect(e, m, 24.0, -6.0, 5.0, 0.0));  // behind the wall: the car's mirror image
+    d.push_back(detect(e, m, 27.0, 2.0, 5.0, 0.0));   // behind the wall, mirror (22, 7): nobody
+    if (k.car == Car::kInScan) d.push_back(detect(e, m, 14.0, 4.0, 5.0, 5.0));
+    const UpdateResult r = f.update(scan(6 * kStepUs, m, e, d));
+    ASSERT_EQ(r.status, UpdateStatus::kOk);
+    EXPECT_EQ(r.detections_multipath, k.expected_multipath)
+        << "partner radius " << k.partner_radius_m << ", car " << static_cast<int>(k.car);
+    EXPECT_EQ(r.detections_used, d.size() - k.expected_multipath);
+    EXPECT_GE(r.detections_used, n_wall);
     EXPECT_EQ(invariantViolation(f), "");
   }
 }

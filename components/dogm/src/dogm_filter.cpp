@@ -360,6 +360,23 @@ void DogmFilter::prepareDetections(const RadarScanData& scan, const SensorPose& 
   r.detections_decimated = nv - keep;
   dets_.reserve(keep);
   const bool multipath = p_.multipath.static_p_min > 0.0;
+  const bool partners = multipath && p_.multipath.partner_radius_m > 0.0;
+  const auto moving = [&](const Detection& d) {
+    return std::fabs(d.range_rate_compensated_mps) >= p_.state.vr_threshold_mps;
+  };
+  mp_x_.clear();
+  mp_y_.clear();
+  if (partners) {
+    for (std::size_t k = 0; k < keep; ++k) {
+      const std::size_t src = (keep == nv) ? k : (k * nv) / keep;
+      const Detection& d = in[decim_idx_[src]];
+      if (!moving(d)) continue;
+      double xw = 0.0, yw = 0.0;
+      vehicleToWorld(scan.ego, d.x_m, d.y_m, xw, yw);
+      mp_x_.push_back(xw);
+      mp_y_.push_back(yw);
+    }
+  }
   for (std::size_t k = 0; k < keep; ++k) {
     // Deterministic, evenly spread selection when the scan is too large.
     const std::size_t src = (keep == nv) ? k : (k * nv) / keep;
@@ -368,10 +385,11 @@ void DogmFilter::prepareDetections(const RadarScanData& scan, const SensorPose& 
     vehicleToWorld(scan.ego, d.x_m, d.y_m, xw, yw);
     const double rx = xw - pose.x_m, ry = yw - pose.y_m;
     const double range = fastHypot(rx, ry);
-    if (multipath && std::fabs(d.range_rate_compensated_mps) >= p_.state.vr_threshold_mps &&
-        behindStaticSurface(pose, rx, ry, range)) {
-      ++r.detections_multipath;
-      continue;
+    if (multipath && moving(d)) {
+      if (isMirrorGhost(pose, xw, yw, rx, ry, range, partners)) {
+        ++r.detections_multipath;
+        continue;
+      }
     }
     const double az = wrapPi(std::atan2(ry, rx) - pose.yaw_rad);
     dets_.push(xw, yw, static_cast<float>(range), static_cast<float>(az),
@@ -383,19 +401,116 @@ void DogmFilter::prepareDetections(const RadarScanData& scan, const SensorPose& 
   r.detections_used = dets_.size();
 }
 
-bool DogmFilter::behindStaticSurface(const SensorPose& pose, double rx, double ry,
-                                     double range) const {
+bool DogmFilter::isMirrorGhost(const SensorPose& pose, double xw, double yw, double rx, double ry,
+                               double range, bool partners) const {
   const double reach = range - p_.multipath.margin_m;
   if (!(reach > 0.0)) return false;
   const double ux = rx / range, uy = ry / range;
   const double step = 0.5 * geom_.resolution_m;  // every cell the line of sight crosses
   const auto p_min = static_cast<float>(p_.multipath.static_p_min);
   std::int32_t last = -1;
+  bool in_surface = false;
   for (double s = step; s <= reach; s += step) {
     const std::int32_t c = geom_.cellIndex(pose.x_m + ux * s, pose.y_m + uy * s);
     if (c < 0 || c == last) continue;
     last = c;
-    if (cells_.p_static[static_cast<std::size_t>(c)] >= p_min) return true;
+    const bool is_static = cells_.p_static[static_cast<std::size_t>(c)] >= p_min;
+    // Each static surface the line of sight enters may be the mirror (a parked car or a pole in
+    // front of the wall is not).
+    if (is_static && !in_surface && (!partners || hasMirrorPartner(c, xw, yw, rx, ry))) {
+      return true;
+    }
+    in_surface = is_static;
+  }
+  return false;
+}
+
+bool DogmFilter::hasMirrorPartner(std::int32_t cell, double xw, double yw, double los_x,
+                                  double los_y) const {
+  // The surface: centroid and principal axis of the static cells around the crossing.
+  const auto p_min = static_cast<float>(p_.multipath.static_p_min);
+  const int rad = static_cast<int>(std::floor(p_.multipath.surface_radius_m / geom_.resolution_m));
+  const int c0 = geom_.colOfIndex(cell), r0 = geom_.rowOfIndex(cell);
+  int cnt = 0;
+  double n = 0.0, sx = 0.0, sy = 0.0, sxx = 0.0, syy = 0.0, sxy = 0.0;
+  for (int dr = -rad; dr <= rad; ++dr) {
+    const int row = r0 + dr;
+    if (row < 0 || row >= geom_.height) continue;
+    for (int dc = -rad; dc <= rad; ++dc) {
+      const int col = c0 + dc;
+      if (col < 0 || col >= geom_.width) continue;
+      const std::size_t c = static_cast<std::size_t>(row) * geom_.width + col;
+      const float ps = cells_.p_static[c];
+      if (ps < p_min) continue;
+      // Weighed by how clearly static: the core of the wall over the edges of its footprint.
+      const double w = (ps - p_min) / (1.0 - p_min + 1e-6);
+      const double x = dc * geom_.resolution_m, y = dr * geom_.resolution_m;
+      cnt += 1;
+      n += w;
+      sx += w * x;
+      sy += w * y;
+      sxx += w * x * x;
+      syy += w * y * y;
+      sxy += w * x * y;
+    }
+  }
+  double cx = 0.0, cy = 0.0;
+  geom_.cellCenter(cell, cx, cy);
+  // Normal of the surface: the minor axis of the cells' covariance; a surface too small to have
+  // an axis (fewer than three cells) faces the sensor.
+  double nx = los_x, ny = los_y;
+  if (cnt >= 3 && n > 0.0) {
+    const double mx = sx / n, my = sy / n;
+    const double a = sxx / n - mx * mx, b = sxy / n - mx * my, d = syy / n - my * my;
+    cx += mx;
+    cy += my;
+    const double lmin = 0.5 * (a + d) - std::sqrt(0.25 * (a - d) * (a - d) + b * b);
+    // (a - lmin, b) and (b, d - lmin) are both orthogonal to the minor eigenvector.
+    const double e1x = a - lmin, e1y = b, e2x = b, e2y = d - lmin;
+    const bool use1 = e1x * e1x + e1y * e1y >= e2x * e2x + e2y * e2y;
+    const double tx = use1 ? e1x : e2x, ty = use1 ? e1y : e2y;  // the major axis
+    if (tx * tx + ty * ty > 1e-12) {
+      nx = -ty;
+      ny = tx;
+    }
+  }
+  const double nn = fastHypot(nx, ny);
+  if (!(nn > 0.0)) return false;
+  nx /= nn;
+  ny /= nn;
+  const double off = (xw - cx) * nx + (yw - cy) * ny;
+  const double gx = xw - 2.0 * off * nx, gy = yw - 2.0 * off * ny;  // the mirror image
+  const double r2 = p_.multipath.partner_radius_m * p_.multipath.partner_radius_m;
+  // A partner stands on the sensor's side of the surface: the ghost's own past cells, behind it,
+  // and a mover just behind a small obstacle, whose mirror image lies near itself, are none.
+  const auto inFront = [&](double x, double y) {
+    return ((x - cx) * nx + (y - cy) * ny) * off < 0.0;
+  };
+  for (std::size_t i = 0; i < mp_x_.size(); ++i) {
+    const double dx = mp_x_[i] - gx, dy = mp_y_[i] - gy;
+    if (dx * dx + dy * dy <= r2 && inFront(mp_x_[i], mp_y_[i])) return true;
+  }
+  // ... or of a cell the grid holds dynamic: the object, tracked from earlier scans, that this
+  // scan saw only in the mirror (its direct path blocked, or its range rate near zero).
+  const int pr = static_cast<int>(std::ceil(p_.multipath.partner_radius_m / geom_.resolution_m));
+  const auto pd_min = static_cast<float>(p_.multipath.partner_p_dynamic);
+  const std::int32_t g = geom_.cellIndex(gx, gy);
+  if (g < 0) return false;
+  const int gc = geom_.colOfIndex(g), grow = geom_.rowOfIndex(g);
+  double gcx = 0.0, gcy = 0.0;
+  geom_.cellCenter(g, gcx, gcy);
+  for (int dr = -pr; dr <= pr; ++dr) {
+    const int row = grow + dr;
+    if (row < 0 || row >= geom_.height) continue;
+    for (int dc = -pr; dc <= pr; ++dc) {
+      const int col = gc + dc;
+      if (col < 0 || col >= geom_.width) continue;
+      const double ex = dc * geom_.resolution_m, ey = dr * geom_.resolution_m;
+      if (ex * ex + ey * ey > r2 || !inFront(gcx + ex, gcy + ey)) continue;
+      if (cells_.p_dynamic[static_cast<std::size_t>(row) * geom_.width + col] >= pd_min) {
+        return true;
+      }
+    }
   }
   return false;
 }

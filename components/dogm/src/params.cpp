@@ -165,6 +165,9 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root, const config::Source& so
     config::Section m = r.sub("multipath");
     m.get("static_p_min", p.multipath.static_p_min);
     m.get("margin_m", p.multipath.margin_m);
+    m.get("surface_radius_m", p.multipath.surface_radius_m);
+    m.get("partner_radius_m", p.multipath.partner_radius_m);
+    m.get("partner_p_dynamic", p.multipath.partner_p_dynamic);
     m.finish();
   }
   {
@@ -300,6 +303,9 @@ void DogmParams::validate() const {
   requireRange("correction.range_rate_gate_mps", correction.range_rate_gate_mps, 0.0, 100.0);
   requireRange("multipath.static_p_min", multipath.static_p_min, 0.0, 1.0);
   requireRange("multipath.margin_m", multipath.margin_m, 0.0, 1000.0);
+  requireRange("multipath.surface_radius_m", multipath.surface_radius_m, 0.0, 10.0);
+  requireRange("multipath.partner_radius_m", multipath.partner_radius_m, 0.0, 100.0);
+  requireRange("multipath.partner_p_dynamic", multipath.partner_p_dynamic, 0.0, 1.0);
   if (dynablox.t_static_cycles < 1 || dynablox.t_static_cycles > 250) {
     fail("dynablox.t_static_cycles", "must be in [1, 250]");
   }

@@ -216,6 +216,7 @@ void DogmNode::onScan(Clock::time_point taken) {
   ++period_.scans;
   period_.rejected_detections += r.update.detections_rejected;
   period_.decimated_detections += r.update.detections_decimated;
+  period_.multipath_detections += r.update.detections_multipath;
   if (!r.extract) {
     ++period_.skipped;
     if (period_.skipped == 1) {  // once per log period
@@ -258,7 +259,7 @@ void DogmNode::logStatus() {
                "extraction median %.2f ms, objects publish median %.2f ms, "
                "extraction waits %llu, particles %zu, objects %.1f, grids %llu, "
                "skipped %llu, resets %llu, refused msgs %llu, non-finite detections %llu, "
-               "decimated %llu\n",
+               "decimated %llu, multipath %llu\n",
                static_cast<double>(period_.scans) / opt_.log_period_s, median(period_.cycle_ms),
                median(period_.publish_ms), median(w.extract_ms), median(w.publish_ms),
                static_cast<unsigned long long>(period_.extraction_waits),
@@ -269,7 +270,8 @@ void DogmNode::logStatus() {
                static_cast<unsigned long long>(period_.resets),
                static_cast<unsigned long long>(period_.invalid_msgs),
                static_cast<unsigned long long>(period_.rejected_detections),
-               static_cast<unsigned long long>(period_.decimated_detections));
+               static_cast<unsigned long long>(period_.decimated_detections),
+               static_cast<unsigned long long>(period_.multipath_detections));
   total_.scans += period_.scans;
   total_.grids += period_.grids;
   total_.extraction_waits += period_.extraction_waits;

@@ -73,7 +73,8 @@ class DogmNode {
   /// Counters of one log period (main thread).
   struct Stats {
     std::uint64_t scans = 0, grids = 0, invalid_msgs = 0, skipped = 0, resets = 0,
-                  rejected_detections = 0, decimated_detections = 0, extraction_waits = 0;
+                  rejected_detections = 0, decimated_detections = 0, multipath_detections = 0,
+                  extraction_waits = 0;
     std::vector<double> cycle_ms;    ///< filter update
     std::vector<double> publish_ms;  ///< snapshot, conversions and writes of grid, views, gather
   };

@@ -98,9 +98,14 @@ class DogmFilter {
   void predict(double dt_s, int dcol, int drow);
   void followEgo(const EgoState& ego, int& dcol, int& drow);
   void prepareDetections(const RadarScanData& scan, const SensorPose& pose, UpdateResult& r);
-  /// multipath.*: does the line of sight (rx, ry) of length `range` from the sensor cross a static
-  /// cell more than margin_m before its end?
-  bool behindStaticSurface(const SensorPose& pose, double rx, double ry, double range) const;
+  /// multipath.*: is the moving detection at world (xw, yw), seen along (rx, ry) of length
+  /// `range` from the sensor, behind a static surface more than margin_m before it (and, with
+  /// `partners`, the mirror image of a mover across one of the surfaces it is behind)?
+  bool isMirrorGhost(const SensorPose& pose, double xw, double yw, double rx, double ry,
+                     double range, bool partners) const;
+  /// multipath.partner_radius_m: does the mirror image of (xw, yw) across the surface through the
+  /// static cells around `cell` lie near a moving detection of the scan (mp_x_, mp_y_)?
+  bool hasMirrorPartner(std::int32_t cell, double xw, double yw, double los_x, double los_y) const;
   void updateParticleWeights(const SensorPose& pose, double vr_std_mps);
   /// Steps 2-3 of a scan fused per measured cell (eqs. 5-14, the occupied hold, Radar-Dynablox).
   void stateStep(const SensorPose& pose, std::int64_t t_us, double vr_std_mps, UpdateResult& r);
@@ -154,6 +159,8 @@ class DogmFilter {
   std::vector<std::int32_t> birth_cells_, birth_det_;  ///< global_budget: cells with new-born mass
   std::vector<float> birth_mass_;
   std::vector<std::uint32_t> decim_idx_;
+  std::vector<double> mp_x_,
+      mp_y_;  ///< world positions of the scan's moving detections (multipath)
   std::vector<std::int32_t> converted_;  ///< cells turned dynamic by Dynablox this scan
   std::vector<std::uint8_t> converted_flag_;
   // per detection of the scan: 0 not fitted yet, 1 fit usable, 2 not usable (birth_fit_share)

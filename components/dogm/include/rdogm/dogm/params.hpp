@@ -177,11 +177,18 @@ struct OutputParams {
 /// Multipath ghosts: a moving detection (|v_r| >= state.vr_threshold_mps) whose line of sight
 /// crosses a cell the grid holds static with P(static) >= static_p_min, more than margin_m before
 /// the detection, lies behind a reflecting surface: it is taken as a mirror image of a mover in
-/// front of it (the path sensor -> surface -> object) and not used. The grid read is the state
-/// before the scan's prediction. 0 = off.
+/// front of it (the path sensor -> surface -> object) and not used. With partner_radius_m > 0 it
+/// is so taken only when its mirror image across that surface (the line through the static cells
+/// within surface_radius_m of the crossing, by their principal axis) lies within partner_radius_m
+/// of a moving detection of the same scan or of a cell with P(dynamic) >= partner_p_dynamic, on
+/// the sensor's side of the surface: the object the ghost mirrors. The grid read is the state
+/// before the scan's prediction. static_p_min 0 = off.
 struct MultipathParams {
   double static_p_min = 0.0;
   double margin_m = 1.0;
+  double surface_radius_m = 1.0;
+  double partner_radius_m = 3.0;
+  double partner_p_dynamic = 0.5;
 };
 
 struct DogmParams {
