@@ -159,8 +159,8 @@ class DogmFilter {
   std::vector<std::int32_t> birth_cells_, birth_det_;  ///< global_budget: cells with new-born mass
   std::vector<float> birth_mass_;
   std::vector<std::uint32_t> decim_idx_;
-  std::vector<double> mp_x_,
-      mp_y_;  ///< world positions of the scan's moving detections (multipath)
+  /// World positions of the scan's moving detections (multipath partners).
+  std::vector<double> mp_x_, mp_y_;
   std::vector<std::int32_t> converted_;  ///< cells turned dynamic by Dynablox this scan
   std::vector<std::uint8_t> converted_flag_;
   // per detection of the scan: 0 not fitted yet, 1 fit usable, 2 not usable (birth_fit_share)
