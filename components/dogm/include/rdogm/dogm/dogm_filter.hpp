@@ -104,7 +104,8 @@ class DogmFilter {
   bool isMirrorGhost(const SensorPose& pose, double xw, double yw, double rx, double ry,
                      double range, bool partners) const;
   /// multipath.partner_radius_m: does the mirror image of (xw, yw) across the surface through the
-  /// static cells around `cell` lie near a moving detection of the scan (mp_x_, mp_y_)?
+  /// static cells around `cell` lie near a moving detection of the scan (mp_x_, mp_y_) or a
+  /// dynamic cell, on the sensor's side of that surface?
   bool hasMirrorPartner(std::int32_t cell, double xw, double yw, double los_x, double los_y) const;
   void updateParticleWeights(const SensorPose& pose, double vr_std_mps);
   /// Steps 2-3 of a scan fused per measured cell (eqs. 5-14, the occupied hold, Radar-Dynablox).
