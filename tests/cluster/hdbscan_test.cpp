@@ -259,6 +259,36 @@ TEST(Hdbscan, BoruvkaAndPrimBuildTheSameTreeEvenWithTies) {
   }
 }
 
+// The cells of the objects extractor: 0.2 m cell centres (not exact in binary), weights 1-31, so
+// most core distances are 0 and most edges one cell long. Borůvka's Kruskal pass takes the short
+// edges; the tree must still be Prim's, edge for edge.
+TEST(Hdbscan, BoruvkaAndPrimAgreeOnWeightedGridCells) {
+  Rng rng(8);
+  std::vector<Point2> pts;
+  std::vector<std::uint32_t> w;
+  for (int b = 0; b < 4; ++b) {
+    for (int i = -12; i <= 12; ++i) {
+      for (int j = -6; j <= 6; ++j) {
+        if (rng.uniform() < 0.15) continue;
+        pts.push_back({10.0 * b + 0.2 * i + 0.1, 3.0 * b + 0.2 * j + 0.1});
+        w.push_back(1u + static_cast<std::uint32_t>(31.0 * rng.uniform()));
+      }
+    }
+  }
+  for (int k : {3, 10}) {
+    const auto core = coreDistances(pts, w, k);
+    const auto prim = mutualReachabilityMst(pts, core, MstAlgorithm::kPrim);
+    const auto boruvka = mutualReachabilityMst(pts, core, MstAlgorithm::kBoruvkaKdTree);
+    ASSERT_EQ(prim.size(), pts.size() - 1);
+    ASSERT_EQ(boruvka.size(), prim.size());
+    for (std::size_t i = 0; i < prim.size(); ++i) {
+      ASSERT_EQ(prim[i].a, boruvka[i].a) << "k=" << k << " edge " << i;
+      ASSERT_EQ(prim[i].b, boruvka[i].b);
+      ASSERT_EQ(prim[i].weight, boruvka[i].weight);
+    }
+  }
+}
+
 TEST(Hdbscan, DuplicatePointsStayFinite) {
   std::vector<Point2> pts(30, Point2{1, 1});
   for (int i = 0; i < 30; ++i) pts.push_back({10.0 + 0.1 * i, 0});
