@@ -60,6 +60,23 @@ std::string checkMount(const SensorMount& m) {
   return {};
 }
 
+/// Calls f(dc, dr, index) for every cell of the grid within Chebyshev radius `rad` of `cell`
+/// (offsets in cells); stops and returns true as soon as f does.
+template <class F>
+bool anyCellAround(const GridGeometry& g, std::int32_t cell, int rad, F&& f) {
+  const int c0 = g.colOfIndex(cell), r0 = g.rowOfIndex(cell);
+  for (int dr = -rad; dr <= rad; ++dr) {
+    const int row = r0 + dr;
+    if (row < 0 || row >= g.height) continue;
+    for (int dc = -rad; dc <= rad; ++dc) {
+      const int col = c0 + dc;
+      if (col < 0 || col >= g.width) continue;
+      if (f(dc, dr, static_cast<std::size_t>(row) * g.width + col)) return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 // compute.threads 2: predict() of a scan on a second thread while the calling thread prepares the
@@ -430,30 +447,23 @@ bool DogmFilter::hasMirrorPartner(std::int32_t cell, double xw, double yw, doubl
   // The surface: centroid and principal axis of the static cells around the crossing.
   const auto p_min = static_cast<float>(p_.multipath.static_p_min);
   const int rad = static_cast<int>(std::floor(p_.multipath.surface_radius_m / geom_.resolution_m));
-  const int c0 = geom_.colOfIndex(cell), r0 = geom_.rowOfIndex(cell);
   int cnt = 0;
   double n = 0.0, sx = 0.0, sy = 0.0, sxx = 0.0, syy = 0.0, sxy = 0.0;
-  for (int dr = -rad; dr <= rad; ++dr) {
-    const int row = r0 + dr;
-    if (row < 0 || row >= geom_.height) continue;
-    for (int dc = -rad; dc <= rad; ++dc) {
-      const int col = c0 + dc;
-      if (col < 0 || col >= geom_.width) continue;
-      const std::size_t c = static_cast<std::size_t>(row) * geom_.width + col;
-      const float ps = cells_.p_static[c];
-      if (ps < p_min) continue;
-      // Weighed by how clearly static: the core of the wall over the edges of its footprint.
-      const double w = (ps - p_min) / (1.0 - p_min + 1e-6);
-      const double x = dc * geom_.resolution_m, y = dr * geom_.resolution_m;
-      cnt += 1;
-      n += w;
-      sx += w * x;
-      sy += w * y;
-      sxx += w * x * x;
-      syy += w * y * y;
-      sxy += w * x * y;
-    }
-  }
+  anyCellAround(geom_, cell, rad, [&](int dc, int dr, std::size_t c) {
+    const float ps = cells_.p_static[c];
+    if (ps < p_min) return false;
+    // Weighed by how clearly static: the core of the wall over the edges of its footprint.
+    const double w = (ps - p_min) / (1.0 - p_min + 1e-6);
+    const double x = dc * geom_.resolution_m, y = dr * geom_.resolution_m;
+    cnt += 1;
+    n += w;
+    sx += w * x;
+    sy += w * y;
+    sxx += w * x * x;
+    syy += w * y * y;
+    sxy += w * x * y;
+    return false;
+  });
   double cx = 0.0, cy = 0.0;
   geom_.cellCenter(cell, cx, cy);
   // Normal of the surface: the minor axis of the cells' covariance; a surface too small to have
@@ -496,23 +506,12 @@ bool DogmFilter::hasMirrorPartner(std::int32_t cell, double xw, double yw, doubl
   const auto pd_min = static_cast<float>(p_.multipath.partner_p_dynamic);
   const std::int32_t g = geom_.cellIndex(gx, gy);
   if (g < 0) return false;
-  const int gc = geom_.colOfIndex(g), grow = geom_.rowOfIndex(g);
   double gcx = 0.0, gcy = 0.0;
   geom_.cellCenter(g, gcx, gcy);
-  for (int dr = -pr; dr <= pr; ++dr) {
-    const int row = grow + dr;
-    if (row < 0 || row >= geom_.height) continue;
-    for (int dc = -pr; dc <= pr; ++dc) {
-      const int col = gc + dc;
-      if (col < 0 || col >= geom_.width) continue;
-      const double ex = dc * geom_.resolution_m, ey = dr * geom_.resolution_m;
-      if (ex * ex + ey * ey > r2 || !inFront(gcx + ex, gcy + ey)) continue;
-      if (cells_.p_dynamic[static_cast<std::size_t>(row) * geom_.width + col] >= pd_min) {
-        return true;
-      }
-    }
-  }
-  return false;
+  return anyCellAround(geom_, g, pr, [&](int dc, int dr, std::size_t c) {
+    const double ex = dc * geom_.resolution_m, ey = dr * geom_.resolution_m;
+    return ex * ex + ey * ey <= r2 && inFront(gcx + ex, gcy + ey) && cells_.p_dynamic[c] >= pd_min;
+  });
 }
 
 void DogmFilter::updateParticleWeights(const SensorPose& pose, double /*vr_std_mps*/) {
