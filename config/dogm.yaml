@@ -16,6 +16,7 @@ grid:
   size_m: 100.0          # side of the square ego-centred grid (500 x 500 cells)
   resolution_m: 0.2      # cell side, paper IV-A
   recentre_cells: 1      # shift the grid once the ego is this many cells off-centre (1: always centred)
+  max_ego_coordinate_m: 1.0e8  # an ego pose with |x| or |y| above this is skipped: beyond any Earth-fixed frame (UTM, ECEF); doubles keep cells exact to 1.5e-8 m here, sums of particle positions finite
 
 ism:
   angular_bin_rad: 0.00872664626   # 0.5 deg: angular sectors of the FOV for the free-space boundary

@@ -37,7 +37,7 @@ run_target() {
     printf '%s\n' "fuzz_$t: ok, ${runs:-?} runs in $(( $(date +%s) - start )) s, $cov"
   else
     echo "fuzz_$t: FAILED (log $log)" >&2
-    grep -E 'ERROR|SUMMARY|finding|runtime error|Test unit written' "$log" | head -8 >&2 || true
+    grep -E 'ERROR|SUMMARY|finding|runtime error|terminate called|what\(\)|Test unit written' "$log" | head -10 >&2 || true
     return 1
   fi
 }

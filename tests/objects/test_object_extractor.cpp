@@ -120,6 +120,27 @@ TEST(ObjectExtractor, TwoBlobsGiveTwoObjectsWithTheirCentresAndVelocities) {
   EXPECT_NE(objs[0].id, objs[1].id);
 }
 
+// The grid follows the ego anywhere the filter accepts it (|x|, |y| <= grid.max_ego_coordinate_m,
+// 1e8 m): there the cell means of the particles, the cluster moments and the boxes stay finite and
+// exact (tests/reliability CoreBadInput.EgoFarBeyondAnyEarthFrameIsSkippedAndTheFilterGoesOn).
+TEST(ObjectExtractor, ObjectsAtTheLargestAcceptedWorldCoordinatesAreFiniteAndInPlace) {
+  for (const double origin : {-1.0e8 - 20.0, 1.0e8 - 20.0}) {
+    Scene s;
+    s.geom.origin_x_m = origin;
+    s.geom.origin_y_m = -origin - 40.0;
+    const Blob car{origin + 23.0, -origin - 37.0, 4.0, 1.6, 8.0, 0.0};
+    s.build({car}, 1'000'000, 0);
+    ObjectExtractor ex(testParams());
+    const auto& objs = ex.extract(s.geom, s.cells, s.particles, 1'000'000);
+    ASSERT_EQ(objs.size(), 1u) << origin;
+    EXPECT_NEAR(objs[0].x_m, car.cx, 0.1);
+    EXPECT_NEAR(objs[0].y_m, car.cy, 0.1);
+    EXPECT_NEAR(objs[0].vx_mps, car.vx, 0.1);
+    EXPECT_NEAR(objs[0].length_m, car.length, kRes + 1e-9);
+    EXPECT_NEAR(objs[0].width_m, car.width, kRes + 1e-9);
+  }
+}
+
 TEST(ObjectExtractor, ClusteringCellsFindsTheObjectsOfClusteringParticles) {
   // Cells weighed by their particles (cluster.unit cells) against every particle: the same
   // objects, each with the same particles, so the same centre, velocity and box.

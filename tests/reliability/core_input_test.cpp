@@ -136,6 +136,10 @@ TEST(CoreBadInput, FarSensorOrDetectionInRayCastModeDoesNotOverflowTheCellIndex)
   s.ego.x_m = -7.621641903041043e-295;
   s.ego.y_m = 2.913592912244994e+160;
   s.ego.yaw_rad = -7.795470010268092e-259;
+  // The recorded ego lies beyond grid.max_ego_coordinate_m: skipped. The far sensor alone, with
+  // the ego at home, still takes the ray caster through the overflowing conversion.
+  EXPECT_EQ(f.update(s).status, UpdateStatus::kSkippedInvalid);
+  s.ego.y_m = 0.0;
   EXPECT_NE(f.update(s).status, UpdateStatus::kSkippedInvalid);
   EXPECT_EQ(gridProblem(f), "");
 
@@ -170,6 +174,50 @@ TEST(CoreBadInput, HugeAzimuthStdDoesNotOverflowTheFovSectorIndex) {
                           12.470157623291016});
   EXPECT_EQ(f.update(s).status, UpdateStatus::kOk);
   EXPECT_EQ(gridProblem(f), "");
+}
+
+// tests/fuzz fuzz_radar_scan, crash-3f512f71 (radar-centric): the ego at x = -6.858e305 m
+// (finite, so fromMsg passes it). The grid followed it; 750 particles of one cell there summed
+// to -inf in the object extractor's cell mean, and HDBSCAN* threw on the non-finite point (which
+// shuts dogm_node down). Such a pose is skipped (grid.max_ego_coordinate_m, 1e8 m:
+// beyond every Earth-fixed frame), the state untouched; at 9.9e7 m the filter still works.
+TEST(CoreBadInput, EgoFarBeyondAnyEarthFrameIsSkippedAndTheFilterGoesOn) {
+  DogmFilter f(DogmParams::defaults(), 1);
+  EXPECT_DOUBLE_EQ(DogmParams::defaults().grid.max_ego_coordinate_m, 1.0e8);
+  rdogm::RadarScanData s = wallScan(100000010569, 2, 0.0);
+  s.ego.x_m = -6.8580113117389627e+305;
+  s.ego.y_m = -2522.5000052565006;
+  s.ego.yaw_rad = 0.61086523819801553;
+  s.ego.vx_mps = 1.5;
+  for (const double x : {-6.8580113117389627e+305, 1.0000001e8}) {
+    s.ego.x_m = x;
+    const auto r = f.update(s);
+    EXPECT_EQ(r.status, UpdateStatus::kSkippedInvalid) << x;
+    EXPECT_NE(r.message.find("grid.max_ego_coordinate_m"), std::string::npos) << r.message;
+    EXPECT_EQ(r.num_particles, 0u);
+    s.timestamp_us += 50000;
+  }
+  s.ego.x_m = -2.5;
+  s.ego.y_m = 1.0000001e8;
+  EXPECT_EQ(f.update(s).status, UpdateStatus::kSkippedInvalid);
+  // Nothing was used: the first accepted scan initialises the filter (a time jump would reset).
+  s.ego.x_m = -9.9e7;
+  s.ego.y_m = -2522.5;
+  EXPECT_EQ(f.update(s).status, UpdateStatus::kOk);
+  EXPECT_EQ(gridProblem(f), "");
+  // The wall 20 m ahead of the sensor is occupied there, as it is near the origin.
+  rdogm::GridSnapshot g;
+  f.snapshot(g);
+  const double c = std::cos(s.ego.yaw_rad), sn = std::sin(s.ego.yaw_rad);
+  const double wx = s.ego.x_m + 23.9 * c, wy = s.ego.y_m + 23.9 * sn;
+  const int col = static_cast<int>(std::floor((wx - g.origin_x_m) / g.resolution_m));
+  const int row = static_cast<int>(std::floor((wy - g.origin_y_m) / g.resolution_m));
+  ASSERT_GE(col, 0);
+  ASSERT_LT(col, g.width);
+  ASSERT_GE(row, 0);
+  ASSERT_LT(row, g.height);
+  const std::size_t i = static_cast<std::size_t>(row) * g.width + col;
+  EXPECT_GT(g.p_static[i] + g.p_dynamic[i], 0.2f);
 }
 
 }  // namespace

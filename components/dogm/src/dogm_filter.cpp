@@ -854,6 +854,18 @@ UpdateResult DogmFilter::update(const RadarScanData& scan) {
     r.num_particles = particles_.size();
     return r;
   }
+  // A finite pose far beyond any Earth-fixed frame: particle positions there sum to infinity in
+  // the object extractor's cell means, and 0.2 m cells are no longer exact in a double.
+  const double max_coord = p_.grid.max_ego_coordinate_m;
+  if (!(std::fabs(ego.x_m) <= max_coord) || !(std::fabs(ego.y_m) <= max_coord)) {
+    std::ostringstream s;
+    s << "ego position (" << ego.x_m << ", " << ego.y_m << ") m beyond grid.max_ego_coordinate_m ("
+      << max_coord << " m); scan skipped";
+    r.status = UpdateStatus::kSkippedInvalid;
+    r.message = s.str();
+    r.num_particles = particles_.size();
+    return r;
+  }
   const std::string bad_mount = checkMount(scan.sensor);
   if (!bad_mount.empty()) {
     r.status = UpdateStatus::kSkippedInvalid;

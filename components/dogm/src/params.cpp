@@ -128,6 +128,7 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root, const config::Source& so
     m.get("size_m", p.grid.size_m);
     m.get("resolution_m", p.grid.resolution_m);
     m.get("recentre_cells", p.grid.recentre_cells);
+    m.get("max_ego_coordinate_m", p.grid.max_ego_coordinate_m);
     m.finish();
   }
   {
@@ -282,6 +283,7 @@ void DogmParams::validate() const {
   if (grid.recentre_cells < 1 || grid.recentre_cells > cells / 4) {
     fail("grid.recentre_cells", "must be in [1, cells per side / 4]");
   }
+  requireRange("grid.max_ego_coordinate_m", grid.max_ego_coordinate_m, grid.size_m, 1e12);
   requireRange("ism.angular_bin_rad", ism.angular_bin_rad, 1e-5, 0.5);
   requireRange("ism.angular_sigma_factor", ism.angular_sigma_factor, 0.0, 10.0);
   requireRange("ism.range_sigma_factor", ism.range_sigma_factor, 0.0, 10.0);

@@ -41,6 +41,8 @@ struct GridParams {
   double size_m = 100.0;      ///< side length of the square ego-centred grid
   double resolution_m = 0.2;  ///< cell side (paper IV-A)
   int recentre_cells = 1;     ///< shift the grid once the ego is this many cells off-centre
+  /// |x| or |y| of the ego's world position above this: the scan is skipped (kSkippedInvalid).
+  double max_ego_coordinate_m = 1.0e8;
 };
 
 struct IsmParams {
