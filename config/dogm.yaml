@@ -49,6 +49,7 @@ multipath:                    # moving detections behind a static surface with a
   surface_radius_m: 1.0         # the surface's direction: principal axis of the static cells this close to the crossing
   partner_radius_m: 3.0         # ... and a mover (a moving detection of the scan or a dynamic cell) this close to its mirror image; 0: no mover needed
   partner_p_dynamic: 0.5        # ... a cell with at least this P(dynamic)
+  min_grazing_angle_rad: 0.6108652  # 35 deg: a surface whose principal axis the line of sight meets at a flatter angle is no mirror (with a partner test); 0 = every surface
 
 dynablox:
   t_static_cycles: 4      # T_static, paper value ("e.g., 4 cycles")

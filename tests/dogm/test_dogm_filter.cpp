@@ -337,6 +337,42 @@ TEST(DogmFilter, AGhostNeedsAMoverAtItsMirrorImageAcrossTheWall) {
   }
 }
 
+// multipath.min_grazing_angle_rad: a surface that the line of sight meets at a flat angle is no
+// mirror. The wall rises at 20 deg (y = tan 20 deg (x - 10) - 3) and crosses the ray along the x
+// axis at x = 18.24; the moving detection at (24, 0) lies 1.97 m behind it, and a mover stands at
+// its mirror image (22.65, 3.70), in front of the wall. Under a small bound that detection is
+// dropped; under the shipped 35 deg it is kept (in the crossing scenarios such
+// partners were the object's own detections further along a grazing ray, docs/algorithm.md 23).
+TEST(DogmFilter, ASurfaceMetAtAGrazingAngleIsNoMirror) {
+  EXPECT_NEAR(DogmParams::defaults().multipath.min_grazing_angle_rad, 35.0 * kPi / 180.0, 1e-6);
+  const SensorMount m = frontRadar();
+  const EgoState e = ego(0, 0, 0);
+  const double t20 = std::tan(20.0 * kPi / 180.0);
+  const auto wall = segment(e, m, 10.0, -3.0, 30.0, 20.0 * t20 - 3.0, 0.2);
+  const double shipped = DogmParams::defaults().multipath.min_grazing_angle_rad;
+  for (const double grazing : {0.0, 10.0 * kPi / 180.0, shipped}) {
+    DogmParams p = DogmParams::defaults();
+    p.multipath.static_p_min = 0.7;
+    p.multipath.partner_radius_m = 1.5;
+    p.multipath.min_grazing_angle_rad = grazing;
+    DogmFilter f(p, 1);
+    for (int s = 0; s < 6; ++s) {
+      ASSERT_EQ(f.update(scan(s * kStepUs, m, e, wall)).status, UpdateStatus::kOk);
+    }
+    auto d = wall;
+    d.push_back(detect(e, m, 24.0, 0.0, 5.0, 0.0));    // behind the wall
+    d.push_back(detect(e, m, 22.65, 3.70, 5.0, 0.0));  // at its mirror image, in front
+    const UpdateResult r = f.update(scan(6 * kStepUs, m, e, d));
+    ASSERT_EQ(r.status, UpdateStatus::kOk);
+    // The fitted axis meets the ray at 13.4 deg (measured; flatter than the wall's 20 deg: at
+    // grazing incidence the occupied footprints stretch along the ray): a mirror under a bound
+    // of 0 or 10 deg, none under 35 deg.
+    EXPECT_EQ(r.detections_multipath, grazing > 20.0 * kPi / 180.0 ? 0u : 1u)
+        << "grazing bound " << grazing;
+    EXPECT_EQ(invariantViolation(f), "");
+  }
+}
+
 // state.occupied_hold_s: a radar that misses an object within the hold time of a scan that saw
 // it gives no free evidence there; after the hold its miss counts again.
 TEST(DogmFilter, OccupiedHoldWithholdsFreeEvidenceOfAMissWithinTheHoldTimeOnly) {

@@ -488,6 +488,13 @@ bool DogmFilter::hasMirrorPartner(std::int32_t cell, double xw, double yw, doubl
   if (!(nn > 0.0)) return false;
   nx /= nn;
   ny /= nn;
+  // A surface met at a grazing angle is no mirror: its "image" of a mover near the line of sight
+  // is the mover itself, seen a little further along the ray (its own cells partner it).
+  const double los_n = fastHypot(los_x, los_y);
+  if (los_n > 0.0 &&
+      std::fabs(los_x * nx + los_y * ny) / los_n < std::sin(p_.multipath.min_grazing_angle_rad)) {
+    return false;
+  }
   const double off = (xw - cx) * nx + (yw - cy) * ny;
   const double gx = xw - 2.0 * off * nx, gy = yw - 2.0 * off * ny;  // the mirror image
   const double r2 = p_.multipath.partner_radius_m * p_.multipath.partner_radius_m;

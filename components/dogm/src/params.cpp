@@ -169,6 +169,7 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root, const config::Source& so
     m.get("surface_radius_m", p.multipath.surface_radius_m);
     m.get("partner_radius_m", p.multipath.partner_radius_m);
     m.get("partner_p_dynamic", p.multipath.partner_p_dynamic);
+    m.get("min_grazing_angle_rad", p.multipath.min_grazing_angle_rad);
     m.finish();
   }
   {
@@ -308,6 +309,7 @@ void DogmParams::validate() const {
   requireRange("multipath.surface_radius_m", multipath.surface_radius_m, 0.0, 10.0);
   requireRange("multipath.partner_radius_m", multipath.partner_radius_m, 0.0, 100.0);
   requireRange("multipath.partner_p_dynamic", multipath.partner_p_dynamic, 0.0, 1.0);
+  requireRange("multipath.min_grazing_angle_rad", multipath.min_grazing_angle_rad, 0.0, 1.5707963);
   if (dynablox.t_static_cycles < 1 || dynablox.t_static_cycles > 250) {
     fail("dynablox.t_static_cycles", "must be in [1, 250]");
   }

@@ -191,6 +191,8 @@ struct MultipathParams {
   double surface_radius_m = 1.0;
   double partner_radius_m = 3.0;
   double partner_p_dynamic = 0.5;
+  /// Angle between the line of sight and the surface below which the surface is no mirror.
+  double min_grazing_angle_rad = 0.6108652;
 };
 
 struct DogmParams {
