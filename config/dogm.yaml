@@ -52,13 +52,16 @@ multipath:                    # moving detections behind a static surface with a
   min_grazing_angle_rad: 0.6108652  # 35 deg: a surface whose principal axis the line of sight meets at a flatter angle is no mirror (with a partner test); 0 = every surface
 
 dynablox:
-  t_static_cycles: 4      # T_static, paper value ("e.g., 4 cycles")
-  t_free_cycles: 12       # T_free: required earlier high-confidence free cycles (observations; 4 converted flickering wall edges)
+  # Times in seconds; each scan turns them into observation counts at its radar's measured scan
+  # rate (scans since the filter started; 4 and 10 observations at 20 Hz). Before a radar's second
+  # scan its rate is unknown and its scans convert nothing.
+  t_static_s: 0.2         # T_static, the paper's "e.g., 4 cycles" at 20 Hz
+  t_free_observations: 12 # T_free in observations: the wall-edge flicker it rejects alternates per scan (4 converted it; 0.6 s at 13.5 Hz = 8 did too, docs/algorithm.md 9)
   free_confidence: 0.95   # P(free) that counts as high-confidence free space (0.8 is reached right in front of walls)
   birth_max_speed_mps: 2.0  # speed bound of particles born in converted cells (slow objects: pedestrians)
-  neighbour_static_cycles: 10 # Dynablox ever-free rule: a cell static this many cycles clears its neighbours' free history; 0 = off (docs/algorithm.md 9)
+  neighbour_static_s: 0.5     # Dynablox ever-free rule: a cell static this long clears its neighbours' free history; 0 = off (docs/algorithm.md 9)
   neighbour_radius_cells: 5   # Chebyshev radius of that neighbourhood
-  neighbour_keeps_free_cycles: 0 # a free history this long survives the neighbour rule (0 = off)
+  neighbour_keeps_free_s: 0.0    # a free history this long survives the neighbour rule (0 = off)
   implicit_free_counts: false # implicit free space (sector without a return) counts as free history; false: only free space in front of a return
 
 particles:

@@ -51,7 +51,7 @@ classes:                    # first matching rule wins (docs/objects.md); speed 
 tracking:
   gate_m: 2.5               # cluster ↔ predicted track centre association gate
   max_coast_s: 0.5          # tracks unseen for longer are deleted (their id is not reused)
-  extent_alpha: 0.2         # EMA factor of the track's length, width and speed (class rule)
+  extent_tau_s: 0.046       # time constant of the EMA of the track's length, width and speed (class rule; 0 = none); weight 0.2 per update at 98 Hz
   keep_max_extent: true     # class rule uses max(EMA, current extent)
   # Motion proof: report an object only when its track centre moved over the last motion_window_s
   # at >= max(motion_min_speed_mps, motion_min_ratio * particle speed). False dynamic cells on static
@@ -60,9 +60,9 @@ tracking:
   motion_min_ratio: 0.5
   motion_min_speed_mps: 0.3
   report_unproven: false    # report tracks younger than the window (motion not yet provable)
-  # Doppler proof: a younger track is reported once its cluster held, in doppler_proof_frames frames,
-  # a cell measured occupied within doppler_window_s by a detection with |range rate| >=
-  # doppler_min_speed_mps (static structure has none; docs/objects.md). 0 = off.
-  doppler_proof_frames: 12
+  # Doppler proof: a younger track is reported once its cluster held, for doppler_proof_s of frame
+  # time (12 frames at 98 Hz), a cell measured occupied within doppler_window_s by a detection with
+  # |range rate| >= doppler_min_speed_mps (static structure has none; docs/objects.md). 0 = off.
+  doppler_proof_s: 0.12
   doppler_min_speed_mps: 1.0
   doppler_window_s: 0.1

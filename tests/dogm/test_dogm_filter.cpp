@@ -543,16 +543,29 @@ TEST(DogmFilter, CrossingTargetStaysDynamicThroughZeroRangeRateInRadarCentric) {
   EXPECT_GE(hs.static_fraction_at_crossing, 0.2);
 }
 
-TEST(DogmFilter, SlowObjectInLongFreeSpaceTurnsDynamicByDynabloxAfterTStaticCycles) {
-  for (const bool dynablox : {true, false}) {
-    DogmParams p = DogmParams::defaults();  // T_static = 4, T_free = 12
+// T_static is a time (0.2 s): at 20 Hz the 5th static scan converts (4 observations), at 10 Hz
+// the 3rd (2 observations), 0.2 s after the first static one in both.
+TEST(DogmFilter, SlowObjectInLongFreeSpaceTurnsDynamicByDynabloxAfterTStatic) {
+  struct Case {
+    bool dynablox;
+    std::int64_t step_us;
+    int t_static_scans;
+  };
+  for (const Case k :
+       {Case{true, kStepUs, 4}, Case{true, 2 * kStepUs, 2}, Case{false, kStepUs, 4}}) {
+    const bool dynablox = k.dynablox;
+    const std::int64_t step_us = k.step_us;
+    DogmParams p = DogmParams::defaults();  // T_static 0.2 s, T_free 12 observations
+    ASSERT_EQ(
+        FalseStaticDetector::countsAt(p.dynablox, 1e6 / static_cast<double>(step_us)).t_static,
+        k.t_static_scans);
     p.dynablox.enabled = dynablox;
     DogmFilter f(p, 3);
     const SensorMount m = frontRadar();
     const EgoState e = ego(0, 0, 0);
     const auto wall = segment(e, m, 25.0, -8.0, 25.0, 8.0, 0.25);
     const double xo = 12.05, yo = 0.05;
-    for (int k = 0; k < 20; ++k) f.update(scan(k * kStepUs, m, e, wall));
+    for (int k = 0; k < 20; ++k) f.update(scan(k * step_us, m, e, wall));
     const int c = f.geometry().cellIndex(xo, yo);
     ASSERT_EQ(f.cells().argmax(c), kF);
     ASSERT_GE(f.cells().p_free[c], p.dynablox.free_confidence);
@@ -562,8 +575,9 @@ TEST(DogmFilter, SlowObjectInLongFreeSpaceTurnsDynamicByDynabloxAfterTStaticCycl
     for (int k = 20; k < 40; ++k) {
       auto d = wall;
       append(d, segment(e, m, xo, yo - 0.3, xo, yo + 0.3, 0.1, 0.0, 0.1));
-      const UpdateResult r = f.update(scan(k * kStepUs, m, e, d));
+      const UpdateResult r = f.update(scan(k * step_us, m, e, d));
       ASSERT_EQ(invariantViolation(f), "");
+      EXPECT_NEAR(r.scan_rate_hz, 1e6 / static_cast<double>(step_us), 1e-6);  // measured
       const int a = f.cells().argmax(c);
       states.push_back(a);
       if (std::getenv("DOGM_DEBUG")) {
@@ -580,9 +594,10 @@ TEST(DogmFilter, SlowObjectInLongFreeSpaceTurnsDynamicByDynabloxAfterTStaticCycl
     }
     ASSERT_GE(first_static, 0) << "the object never became static";
     if (dynablox) {
-      // static in cycles first_static .. first_static + 3 (4 = T_static cycles), dynamic in the 5th
-      ASSERT_EQ(first_dynamic, first_static + p.dynablox.t_static_cycles)
-          << "first static " << first_static;
+      // static in scans first_static .. first_static + T_static scans - 1, dynamic in the next
+      ASSERT_EQ(first_dynamic, first_static + k.t_static_scans)
+          << "first static " << first_static << ", scan period " << step_us << " us";
+      EXPECT_NEAR((first_dynamic - first_static) * step_us * 1e-6, p.dynablox.t_static_s, 1e-9);
       for (int k = first_static; k < first_dynamic; ++k) EXPECT_EQ(states[k - 20], kS) << k;
       // and it stays (mostly) dynamic while the object is there
       int dyn_after = 0;
@@ -594,6 +609,30 @@ TEST(DogmFilter, SlowObjectInLongFreeSpaceTurnsDynamicByDynabloxAfterTStaticCycl
       EXPECT_EQ(states.back(), kS);
     }
   }
+}
+
+// UpdateResult::scan_rate_hz: each radar's mean rate since the filter started, 0 on its first scan;
+// a radar silent for longer than time.max_gap_s (1 s) while others go on is measured anew.
+TEST(DogmFilter, EachRadarsScanRateIsMeasuredAndRestartsAfterASilence) {
+  DogmFilter f(DogmParams::defaults(), 1);
+  const SensorMount m1 = frontRadar(1), m2 = frontRadar(2, 0.5);
+  const EgoState e = ego(0, 0, 0);
+  std::vector<double> r1, r2;
+  for (int k = 0; k < 60; ++k) {  // radar 1 at 20 Hz throughout; radar 2 at 10 Hz, silent 1-2.5 s
+    const std::int64_t t = k * kStepUs;
+    r1.push_back(f.update(scan(t, m1, e, {})).scan_rate_hz);
+    const bool r2_on = k % 2 == 0 && (t < 1000000 || t >= 2500000);
+    if (r2_on) r2.push_back(f.update(scan(t + 1000, m2, e, {})).scan_rate_hz);
+  }
+  EXPECT_EQ(r1[0], 0.0);
+  EXPECT_NEAR(r1[1], 20.0, 1e-9);
+  EXPECT_NEAR(r1.back(), 20.0, 1e-9);
+  ASSERT_EQ(r2.size(), 10u + 5u);  // 0-0.9 s and 2.5-2.9 s
+  EXPECT_EQ(r2[0], 0.0);
+  EXPECT_NEAR(r2[9], 10.0, 1e-9);
+  EXPECT_EQ(r2[10], 0.0);  // after 1.6 s of silence
+  EXPECT_NEAR(r2[11], 10.0, 1e-9);
+  EXPECT_NEAR(r2.back(), 10.0, 1e-9);
 }
 
 TEST(DogmFilter, EgoRotationBy90DegreesKeepsStaticWallInItsWorldCells) {

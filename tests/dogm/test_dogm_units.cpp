@@ -253,10 +253,13 @@ void setCell(CellGrid& g, int c, float u, float f, float s, float d) {
 
 TEST(FalseStaticDetector, ConvertsAfterMoreThanTStaticCyclesOnlyAfterLongFree) {
   DynabloxParams p = DogmParams::defaults().dynablox;
-  p.t_static_cycles = 4;
-  p.t_free_cycles = 4;  // the mechanism with short runs; the repository values are tested below
+  p.t_static_s = 0.2;
+  p.t_free_observations = 4;  // the mechanism with short runs; the repository values are below
   p.free_confidence = 0.8;
   FalseStaticDetector fsd(p);
+  fsd.setScanRate(20.0);  // 4 observations each
+  ASSERT_EQ(fsd.counts().t_static, 4);
+  ASSERT_EQ(fsd.counts().t_free, 4);
   CellGrid g;
   g.resize(2, 1);
   auto set = [&](int c, float u, float f, float s, float d) { setCell(g, c, u, f, s, d); };
@@ -290,6 +293,46 @@ TEST(FalseStaticDetector, ConvertsAfterMoreThanTStaticCyclesOnlyAfterLongFree) {
     set(0, 0.1f, 0.1f, 0.7f, 0.1f);
     EXPECT_FALSE(fsd.observe(g, 0)) << i;
   }
+}
+
+// Radar-Dynablox's times become observation counts at the scan's radar rate: T_static 0.2 s and
+// the neighbour rule's 0.5 s are 4 / 10 observations at 20 Hz, 3 / 7 at RadarScenes' 13.5 Hz and
+// 1 / 1 at nuScenes' 2 Hz key frames; T_free stays 12 observations at every rate. Before a radar's
+// rate is known nothing converts and the neighbour rule is off.
+TEST(FalseStaticDetector, TimesAreObservationCountsAtTheScanRate) {
+  const DynabloxParams p = DogmParams::defaults().dynablox;
+  struct Case {
+    double hz;
+    int t_static, t_free, neighbour;
+  };
+  for (const Case k :
+       {Case{20.0, 4, 12, 10}, Case{13.5, 3, 12, 7}, Case{2.0, 1, 12, 1}, Case{0.0, 255, 12, 0}}) {
+    const FalseStaticDetector::Counts n = FalseStaticDetector::countsAt(p, k.hz);
+    EXPECT_EQ(n.t_static, k.t_static) << k.hz;
+    EXPECT_EQ(n.t_free, k.t_free) << k.hz;
+    EXPECT_EQ(n.neighbour_static, k.neighbour) << k.hz;
+    EXPECT_EQ(n.neighbour_keeps_free, 0) << k.hz;
+  }
+  DynabloxParams q = p;
+  q.neighbour_keeps_free_s = 1.2;
+  q.t_free_observations = 0;
+  EXPECT_EQ(FalseStaticDetector::countsAt(q, 20.0).neighbour_keeps_free, 24);
+  EXPECT_EQ(FalseStaticDetector::countsAt(q, 20.0).t_free, 0);
+  EXPECT_EQ(FalseStaticDetector::countsAt(q, 1000.0).neighbour_keeps_free, 250);  // counter bound
+  // Unknown rate: a cell free long and then static is not converted.
+  FalseStaticDetector fsd(p);
+  CellGrid g;
+  g.resize(1, 1);
+  int conversions = 0;
+  for (int i = 0; i < 30; ++i) {
+    setCell(g, 0, 0.02f, 0.98f, 0.0f, 0.0f);
+    conversions += fsd.observe(g, 0);
+  }
+  for (int i = 0; i < 10; ++i) {
+    setCell(g, 0, 0.1f, 0.1f, 0.7f, 0.1f);
+    conversions += fsd.observe(g, 0);
+  }
+  EXPECT_EQ(conversions, 0);
 }
 
 // ---------------------------------------------------------------- eqs. 16, 17
@@ -747,14 +790,16 @@ TEST_F(IsmFixture, RayCastIsmOccupiesTheFootprintWithItsEvidenceAndFreesOnlyTheR
 TEST(FalseStaticDetector, RepositoryValuesIgnoreWallEdgeFlickerAndConvertAPedestrianOnTheRoad) {
   // Seen in the simulated crossing scenes (tools of docs/evaluation.md): a cell at the near edge of
   // a wall's range footprint alternates ~5 observations of free (P_free 0.8-0.93) with ~5 of
-  // static, because the footprint's near edge moves with the range noise. With T_free = 4 and
-  // 0.8 confidence that pattern was converted (243 false dynamic cells per frame in the standing
-  // pedestrian scene); with the repository's T_free = 12 and 0.95 it is not. A cell of the road
-  // free for 30 observations that then turns static (an object arrived) still is.
+  // static, because the footprint's near edge moves with the range noise. With T_free = 4
+  // observations and 0.8 confidence that pattern was converted (243 false dynamic cells per frame
+  // in the standing pedestrian scene); with the repository's T_free = 12 and 0.95 it is not. A cell
+  // of the road free for 30 observations that then turns static (an object arrived) still is.
   const DynabloxParams p = DogmParams::fromYamlFile(RDOGM_CONFIG_DIR "/dogm.yaml").dynablox;
-  ASSERT_EQ(p.t_free_cycles, 12);
+  ASSERT_EQ(p.t_free_observations, 12);
   ASSERT_DOUBLE_EQ(p.free_confidence, 0.95);
   FalseStaticDetector fsd(p);
+  fsd.setScanRate(20.0);  // T_static 4 observations
+  ASSERT_EQ(fsd.counts().t_free, 12);
   CellGrid g;
   g.resize(2, 1);
   auto set = [&](int c, float u, float f, float s, float d) { setCell(g, c, u, f, s, d); };
@@ -787,25 +832,28 @@ TEST(FalseStaticDetector, RepositoryValuesIgnoreWallEdgeFlickerAndConvertAPedest
 TEST(FalseStaticDetector, LongStaticCellClearsTheFreeHistoryOfItsNeighboursOnly) {
   // Dynablox's ever-free rule (docs/algorithm.md 9): the crossing-car scene's remaining false
   // dynamic objects were the ends of parked cars and walls near the moving ego, whose cells
-  // alternate between confident free and static. A cell static for neighbour_static_cycles
-  // observations (a wall) clears the free history within neighbour_radius_cells, so a cell 3
-  // cells from it is not converted; the same history 11 cells away (a pedestrian on the road) is.
+  // alternate between confident free and static. A cell static for neighbour_static_s (0.5 s: 10
+  // observations at 20 Hz; a wall) clears the free history within neighbour_radius_cells, so a
+  // cell 3 cells from it is not converted; the same history 11 cells away (a pedestrian on the
+  // road) is.
   const DynabloxParams p = DogmParams::fromYamlFile(RDOGM_CONFIG_DIR "/dogm.yaml").dynablox;
-  ASSERT_EQ(p.neighbour_static_cycles, 10);
+  ASSERT_DOUBLE_EQ(p.neighbour_static_s, 0.5);
   ASSERT_EQ(p.neighbour_radius_cells, 5);
-  ASSERT_EQ(p.neighbour_keeps_free_cycles, 0);
-  // neighbour_keeps_free_cycles 24 changes nothing here: next to a structure that stands
-  // throughout, a free history is cleared before it is that long.
+  ASSERT_DOUBLE_EQ(p.neighbour_keeps_free_s, 0.0);
+  // neighbour_keeps_free_s 1.2 (24 observations) changes nothing here: next to a structure that
+  // stands throughout, a free history is cleared before it is that long.
   struct Variant {
     bool rule_on;
-    int keep;
+    double keep_s;
   };
-  for (const Variant v : {Variant{true, 0}, Variant{false, 0}, Variant{true, 24}}) {
+  for (const Variant v : {Variant{true, 0.0}, Variant{false, 0.0}, Variant{true, 1.2}}) {
     const bool cleared = v.rule_on;
     DynabloxParams q = p;
-    if (!v.rule_on) q.neighbour_static_cycles = 0;
-    q.neighbour_keeps_free_cycles = v.keep;
+    if (!v.rule_on) q.neighbour_static_s = 0.0;
+    q.neighbour_keeps_free_s = v.keep_s;
     FalseStaticDetector fsd(q);
+    fsd.setScanRate(20.0);
+    ASSERT_EQ(fsd.counts().neighbour_static, v.rule_on ? 10 : 0);
     CellGrid g;
     g.resize(12, 3);
     const int wall = 1 * 12 + 0, near = 1 * 12 + 3, far = 1 * 12 + 11;
@@ -827,8 +875,8 @@ TEST(FalseStaticDetector, LongStaticCellClearsTheFreeHistoryOfItsNeighboursOnly)
     }
     EXPECT_EQ(wall_conv, 0);
     EXPECT_EQ(far_conv, 6) << "static observations 5..10 (> T_static = 4), rule on: " << v.rule_on
-                           << ", keep " << v.keep;
-    EXPECT_EQ(near_conv, cleared ? 0 : 6) << "rule on: " << v.rule_on << ", keep " << v.keep;
+                           << ", keep " << v.keep_s;
+    EXPECT_EQ(near_conv, cleared ? 0 : 6) << "rule on: " << v.rule_on << ", keep " << v.keep_s;
     EXPECT_EQ(g.argmax(far), kD);
   }
 }
@@ -837,11 +885,13 @@ TEST(FalseStaticDetector, NeighbourRuleKeepsALongFreeHistoryWhenConfigured) {
   // A slow walker: the road ahead of it (cell 2) has been free for 30 observations when the
   // walker's footprint (cell 0, 0.4 m away) has been static for 10 and more; then the walker
   // reaches cell 2. With the rule as shipped the footprint clears cell 2's history and the
-  // walker is never converted there; neighbour_keeps_free_cycles 24 keeps it.
-  for (const int keep : {0, 24}) {
+  // walker is never converted there; neighbour_keeps_free_s 1.2 (24 observations at 20 Hz) keeps
+  // it.
+  for (const double keep : {0.0, 1.2}) {
     DynabloxParams p = DogmParams::fromYamlFile(RDOGM_CONFIG_DIR "/dogm.yaml").dynablox;
-    p.neighbour_keeps_free_cycles = keep;
+    p.neighbour_keeps_free_s = keep;
     FalseStaticDetector fsd(p);
+    fsd.setScanRate(20.0);
     CellGrid g;
     g.resize(3, 1);
     for (int i = 0; i < 30; ++i) {
@@ -857,7 +907,7 @@ TEST(FalseStaticDetector, NeighbourRuleKeepsALongFreeHistoryWhenConfigured) {
       setCell(g, 2, 0.2f, 0.1f, 0.7f, 0.0f);
       conversions += fsd.observe(g, 2);
     }
-    EXPECT_EQ(conversions, keep == 0 ? 0 : 2) << "keep " << keep;
+    EXPECT_EQ(conversions, keep == 0.0 ? 0 : 2) << "keep " << keep;
   }
 }
 
@@ -866,6 +916,7 @@ TEST(FalseStaticDetector, ConvertedCellsDoNotClearTheirNeighbours) {
   // are latched as dynamic and must not take the free history of the pedestrian's other cells.
   DynabloxParams p = DogmParams::fromYamlFile(RDOGM_CONFIG_DIR "/dogm.yaml").dynablox;
   FalseStaticDetector fsd(p);
+  fsd.setScanRate(20.0);
   CellGrid g;
   g.resize(3, 1);
   auto set = [&](int c, float u, float f, float s, float d) { setCell(g, c, u, f, s, d); };
@@ -955,16 +1006,17 @@ TEST(FalseStaticDetector, ImplicitFreeSpaceIsNoFreeHistoryUnlessConfigured) {
     EXPECT_FALSE(p.implicit_free_counts);
     p.implicit_free_counts = counts;
     FalseStaticDetector fsd(p);
+    fsd.setScanRate(20.0);
     CellGrid g;
     g.resize(2, 1);
     int conversions_implicit = 0, conversions_explicit = 0;
-    for (int i = 0; i <= p.t_free_cycles + 1; ++i) {
+    for (int i = 0; i <= fsd.counts().t_free + 1; ++i) {
       setCell(g, 0, 0.02f, 0.98f, 0.0f, 0.0f);
       setCell(g, 1, 0.02f, 0.98f, 0.0f, 0.0f);
       conversions_implicit += fsd.observe(g, 0, /*implicit_free=*/true);
       conversions_explicit += fsd.observe(g, 1, /*implicit_free=*/false);
     }
-    for (int i = 0; i <= p.t_static_cycles + 1; ++i) {
+    for (int i = 0; i <= fsd.counts().t_static + 1; ++i) {
       setCell(g, 0, 0.1f, 0.1f, 0.7f, 0.1f);
       setCell(g, 1, 0.1f, 0.1f, 0.7f, 0.1f);
       conversions_implicit += fsd.observe(g, 0);
@@ -984,7 +1036,7 @@ TEST(Config, DefaultsAreThePaperValues) {
   EXPECT_DOUBLE_EQ(p.state.vr_threshold_mps, 0.5);
   EXPECT_DOUBLE_EQ(p.correction.s_l, 0.5);
   EXPECT_DOUBLE_EQ(p.correction.d_l, 0.5);
-  EXPECT_EQ(p.dynablox.t_static_cycles, 4);
+  EXPECT_DOUBLE_EQ(p.dynablox.t_static_s, 0.2);  // the paper's "e.g., 4 cycles" at 20 Hz
   EXPECT_EQ(p.mode, Mode::kRadarCentric);
   EXPECT_EQ(p.ism.type, IsmType::kRadarFov);
 }
@@ -999,7 +1051,7 @@ TEST(Config, RepositoryFileLoadsAndMatchesDefaults) {
   EXPECT_EQ(p.particles.max_particles, d.particles.max_particles);
   EXPECT_DOUBLE_EQ(p.prediction.dynamic_to_unknown, d.prediction.dynamic_to_unknown);
   EXPECT_DOUBLE_EQ(p.time.max_gap_s, d.time.max_gap_s);
-  EXPECT_EQ(p.dynablox.t_free_cycles, d.dynablox.t_free_cycles);
+  EXPECT_EQ(p.dynablox.t_free_observations, d.dynablox.t_free_observations);
 }
 
 std::string errorOf(const std::string& yaml) {
@@ -1021,16 +1073,14 @@ TEST(Config, BadValuesAreRefusedNamingTheKey) {
   EXPECT_NE(errorOf("state: {free_mass_max: 1.5}").find("state.free_mass_max"), std::string::npos);
   EXPECT_NE(errorOf("state: {occupied_hold_s: -0.1}").find("state.occupied_hold_s"),
             std::string::npos);
-  EXPECT_NE(
-      errorOf("dynablox: {neighbour_static_cycles: 256}").find("dynablox.neighbour_static_cycles"),
-      std::string::npos);
+  EXPECT_NE(errorOf("dynablox: {neighbour_static_s: -1}").find("dynablox.neighbour_static_s"),
+            std::string::npos);
   EXPECT_NE(
       errorOf("dynablox: {neighbour_radius_cells: 0}").find("dynablox.neighbour_radius_cells"),
       std::string::npos);
   EXPECT_NE(errorOf("ism: {implicit_free_weight: -0.1}").find("ism.implicit_free_weight"),
             std::string::npos);
-  EXPECT_NE(errorOf("dynablox: {t_static_cycles: 0}").find("dynablox.t_static_cycles"),
-            std::string::npos);
+  EXPECT_NE(errorOf("dynablox: {t_static_s: 0}").find("dynablox.t_static_s"), std::string::npos);
   EXPECT_NE(errorOf("particles: {max_particles: -5}").find("particles.max_particles"),
             std::string::npos);
   EXPECT_NE(errorOf("particles: {birth_fit_share: 1.5}").find("particles.birth_fit_share"),

@@ -153,7 +153,7 @@ TEST_F(DogmEvalTool, MetricsJsonHasExactlyTheSchemaKeysAndFractionsInUnitRange) 
 // Measured on this seed with the shipped configs (docs/evaluation.md): recall 0.967, precision
 // 0.934, Δx 0.79 m, Δv 0.485 m/s, 3 760 particles. Recall and precision are asserted with margin
 // below that; Δx and Δv at the targets of docs/evaluation.md (the Doppler proof's young tracks
-// raise Δv: 0.45 with tracking.doppler_proof_frames 0, 0.52 with 8).
+// raise Δv: 0.45 with the proof off, 0.52 with 8 frames).
 TEST_F(DogmEvalTool, CrossingVehicleRadarCentricTableOne) {
   const nlohmann::json t1 = readJson(root_ / "rc" / "metrics.json")["table1"];
   EXPECT_GE(t1["recall"].get<double>(), 0.90);

@@ -323,26 +323,28 @@ TEST(ObjectExtractor, MotionProofReportsMovingBlobsAndHoldsBackOnesThatStayPut) 
   EXPECT_GT(unproven, 0u);
 }
 
-// tracking.doppler_proof_frames: a young track is reported before the motion window once its
-// cluster held, in that many frames, a cell measured occupied in the last doppler_window_s by a
-// detection with |range rate| >= doppler_min_speed_mps. A patch on static structure (|v_r| 0.2)
-// and a cell measured 0.3 s ago prove nothing.
+// tracking.doppler_proof_s: a young track is reported before the motion window once its cluster
+// held, for that much frame time (each frame counts the time since the previous one, the first
+// after a reset nothing), a cell measured occupied in the last doppler_window_s by a detection
+// with |range rate| >= doppler_min_speed_mps. A patch on static structure (|v_r| 0.2) and a cell
+// measured 0.3 s ago prove nothing. Frames twice as often take as long, twice as many frames.
 TEST(ObjectExtractor, DopplerProofReportsYoungTracksWithMovingDetections) {
   ObjectParams p = shippedParams();
+  EXPECT_DOUBLE_EQ(p.tracking.doppler_proof_s, 0.12);  // 12 frames at 98 Hz
   p.tracking.motion_window_s = 0.5;  // 10 frames of 50 ms before the window proves anything
-  p.tracking.doppler_proof_frames = 3;
+  p.tracking.doppler_proof_s = 0.09;  // two frame intervals of 50 ms
   p.tracking.doppler_min_speed_mps = 1.0;
   p.tracking.doppler_window_s = 0.1;
   p.cells.max_since_occupied_s = 0.0;  // every dynamic cell counts (not under test here)
-  constexpr std::int64_t kDtUs = 50'000;
-  const auto run = [&](const ObjectParams& params, float vr, std::int64_t age_us) {
+  const auto run = [&](const ObjectParams& params, float vr, std::int64_t age_us,
+                       std::int64_t dt_us = 50'000) {
     Scene s;
     s.cells.enableOccupiedHold();
     ObjectExtractor ex(params);
     std::vector<std::size_t> reported;  // objects per frame
     for (int k = 0; k < 6; ++k) {
-      const std::int64_t t = 1'000'000 + k * kDtUs;
-      const Blob b{-10.0 + 6.0 * k * kDtUs * 1e-6, 0.0, 3.0, 1.4, 6.0, 0.0};
+      const std::int64_t t = 1'000'000 + k * dt_us;
+      const Blob b{-10.0 + 6.0 * k * dt_us * 1e-6, 0.0, 3.0, 1.4, 6.0, 0.0};
       s.build({b}, t, 1'000'000, 500 + k);
       const int c = s.geom.cellIndex(b.cx, b.cy);
       s.cells.last_occupied_us[static_cast<std::size_t>(c)] = t - age_us;
@@ -351,13 +353,45 @@ TEST(ObjectExtractor, DopplerProofReportsYoungTracksWithMovingDetections) {
     }
     return reported;
   };
-  // Proven in the third frame (k = 2), long before the 0.5 s window.
+  // Proven in the third frame (k = 2, 0.1 s), long before the 0.5 s window; at 25 ms in the fifth.
   EXPECT_EQ(run(p, 6.0f, 0), (std::vector<std::size_t>{0, 0, 1, 1, 1, 1}));
+  EXPECT_EQ(run(p, 6.0f, 0, 25'000), (std::vector<std::size_t>{0, 0, 0, 0, 1, 1}));
   EXPECT_EQ(run(p, 0.2f, 0), (std::vector<std::size_t>(6, 0)));        // static structure
   EXPECT_EQ(run(p, 6.0f, 300'000), (std::vector<std::size_t>(6, 0)));  // not recent
   ObjectParams off = p;
-  off.tracking.doppler_proof_frames = 0;
+  off.tracking.doppler_proof_s = 0.0;
   EXPECT_EQ(run(off, 6.0f, 0), (std::vector<std::size_t>(6, 0)));
+}
+
+// tracking.extent_tau_s: the class rule's length is an EMA with a time constant, not a per-frame
+// factor. A slow 2 m cluster (pedestrian) grows to 6 m: it is a pedestrian group once the EMA
+// reaches 3 m, tau ln(4/3) = 13 ms after the jump at 10 ms frames as at 2 ms frames.
+TEST(ObjectExtractor, ExtentSmoothingHasATimeConstantNotAFrameFactor) {
+  ObjectParams p = testParams();
+  p.tracking.keep_max_extent = false;  // the EMA alone decides
+  const double tau = p.tracking.extent_tau_s;
+  EXPECT_DOUBLE_EQ(tau, 0.046);
+  const double t_switch = tau * std::log(4.0 / 3.0);
+  for (const std::int64_t dt_us : {10'000, 2'000}) {
+    Scene s;
+    ObjectExtractor ex(p);
+    double switched_s = -1.0;
+    for (int k = 0; k < 25 && switched_s < 0.0; ++k) {
+      const std::int64_t t = 1'000'000 + k * dt_us;
+      const double len = k < 5 ? 2.0 : 6.0;
+      s.build({Blob{0.0, 0.0, len, 0.6, 2.0, 0.0}}, t, 1'000'000, 900 + k);
+      const auto& objs = ex.extract(s.geom, s.cells, s.particles, t);
+      ASSERT_EQ(objs.size(), 1u) << k;
+      if (k < 5) {
+        ASSERT_EQ(objs[0].cls, ObjectClass::kPedestrian) << k;
+      } else if (objs[0].cls != ObjectClass::kPedestrian) {
+        EXPECT_EQ(objs[0].cls, ObjectClass::kPedestrianGroup);
+        switched_s = (k - 4) * dt_us * 1e-6;
+      }
+    }
+    EXPECT_GE(switched_s, t_switch) << dt_us;
+    EXPECT_LT(switched_s, t_switch + dt_us * 1e-6) << dt_us;
+  }
 }
 
 // cells.max_since_occupied_s / occupied_radius_m: dynamic cells that no scan measured occupied
@@ -536,7 +570,8 @@ TEST(ObjectParams, ShippedConfigLoadsAndBadValuesAreRefusedNamingTheKey) {
   };
   refused("cluster: {min_cluster_size: 1}", "cluster.min_cluster_size");
   refused("cells: {max_since_occupied_s: -0.1}", "cells.max_since_occupied_s");
-  refused("tracking: {doppler_proof_frames: -1}", "tracking.doppler_proof_frames");
+  refused("tracking: {doppler_proof_s: -1}", "tracking.doppler_proof_s");
+  refused("tracking: {extent_tau_s: -0.1}", "tracking.extent_tau_s");
   refused("cells: {occupied_radius_m: .nan}", "cells.occupied_radius_m");
   refused("cells: {occupied_radius_m: 1e300}", "cells.occupied_radius_m");
   refused("cluster: {selection: best}", "cluster.selection");

@@ -184,6 +184,7 @@ void DogmFilter::reset() {
   last_t_us_ = 0;
   last_sensor_id_ = 0;
   last_ego_ = EgoState{};
+  clocks_.clear();
   cells_.fillUnknown();
   particles_.resetIndex(geom_.numCells());
   meas_.clear();
@@ -192,6 +193,37 @@ void DogmFilter::reset() {
   anchor_x_m_ = anchor_y_m_ = 0.0;
   geom_.origin_x_m = -0.5 * geom_.width * geom_.resolution_m;
   geom_.origin_y_m = -0.5 * geom_.height * geom_.resolution_m;
+}
+
+double DogmFilter::noteScan(int id, std::int64_t t_us) {
+  auto it = std::find_if(clocks_.begin(), clocks_.end(),
+                         [id](const SensorClock& k) { return k.id == id; });
+  const auto gap_us = static_cast<double>(p_.time.max_gap_s) * 1e6;
+  if (it != clocks_.end() &&
+      static_cast<double>(t_us) - static_cast<double>(it->last_us) > gap_us) {
+    *it = SensorClock{id, t_us, t_us, 1u};  // silent longer than time.max_gap_s: measured anew
+    return 0.0;
+  }
+  if (it == clocks_.end()) {
+    // Radars silent for longer than time.max_gap_s are forgotten: the table holds the radars of
+    // the last max_gap_s, however many sensor ids a stream brings.
+    clocks_.erase(
+        std::remove_if(clocks_.begin(), clocks_.end(),
+                       [&](const SensorClock& k) {
+                         return static_cast<double>(t_us) - static_cast<double>(k.last_us) > gap_us;
+                       }),
+        clocks_.end());
+    clocks_.push_back(SensorClock{id, t_us, t_us, 1u});
+    return 0.0;
+  }
+  if (t_us > it->last_us) {  // a repeated time stamp is no new scan of this radar
+    it->last_us = t_us;
+    ++it->scans;
+  }
+  if (it->scans < 2) return 0.0;
+  const double span_s =
+      (static_cast<double>(it->last_us) - static_cast<double>(it->first_us)) * 1e-6;
+  return static_cast<double>(it->scans - 1) / span_s;
 }
 
 void DogmFilter::initAt(const EgoState& ego) {
@@ -907,6 +939,8 @@ UpdateResult DogmFilter::update(const RadarScanData& scan) {
     }
   }
   r.dt_s = dt_s;
+  r.scan_rate_hz = noteScan(scan.sensor.id, t);
+  dynablox_.setScanRate(r.scan_rate_hz);
 
   // 5) prediction to the scan time (eq. 17, particle motion), grid following the ego; with
   // compute.threads 2 on the worker, beside the detections and the ISM below.

@@ -174,14 +174,14 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root, const config::Source& so
   }
   {
     config::Section m = r.sub("dynablox");
-    m.get("t_static_cycles", p.dynablox.t_static_cycles);
-    m.get("t_free_cycles", p.dynablox.t_free_cycles);
+    m.get("t_static_s", p.dynablox.t_static_s);
+    m.get("t_free_observations", p.dynablox.t_free_observations);
     m.get("free_confidence", p.dynablox.free_confidence);
     m.get("birth_max_speed_mps", p.dynablox.birth_max_speed_mps);
-    m.get("neighbour_static_cycles", p.dynablox.neighbour_static_cycles);
+    m.get("neighbour_static_s", p.dynablox.neighbour_static_s);
     m.get("neighbour_radius_cells", p.dynablox.neighbour_radius_cells);
     m.get("implicit_free_counts", p.dynablox.implicit_free_counts);
-    m.get("neighbour_keeps_free_cycles", p.dynablox.neighbour_keeps_free_cycles);
+    m.get("neighbour_keeps_free_s", p.dynablox.neighbour_keeps_free_s);
     m.finish();
   }
   {
@@ -310,20 +310,14 @@ void DogmParams::validate() const {
   requireRange("multipath.partner_radius_m", multipath.partner_radius_m, 0.0, 100.0);
   requireRange("multipath.partner_p_dynamic", multipath.partner_p_dynamic, 0.0, 1.0);
   requireRange("multipath.min_grazing_angle_rad", multipath.min_grazing_angle_rad, 0.0, 1.5707963);
-  if (dynablox.t_static_cycles < 1 || dynablox.t_static_cycles > 250) {
-    fail("dynablox.t_static_cycles", "must be in [1, 250]");
-  }
-  if (dynablox.t_free_cycles < 0 || dynablox.t_free_cycles > 250) {
-    fail("dynablox.t_free_cycles", "must be in [0, 250]");
+  requireRange("dynablox.t_static_s", dynablox.t_static_s, 0.0, 60.0, true);
+  if (dynablox.t_free_observations < 0 || dynablox.t_free_observations > 250) {
+    fail("dynablox.t_free_observations", "must be in [0, 250]");
   }
   requireRange("dynablox.free_confidence", dynablox.free_confidence, 0.0, 1.0, true);
   requireRange("dynablox.birth_max_speed_mps", dynablox.birth_max_speed_mps, 0.0, 1000.0, true);
-  if (dynablox.neighbour_static_cycles < 0 || dynablox.neighbour_static_cycles > 255) {
-    fail("dynablox.neighbour_static_cycles", "must be in [0, 255] (0 = off)");
-  }
-  if (dynablox.neighbour_keeps_free_cycles < 0 || dynablox.neighbour_keeps_free_cycles > 255) {
-    fail("dynablox.neighbour_keeps_free_cycles", "must be in [0, 255] (0 = off)");
-  }
+  requireRange("dynablox.neighbour_static_s", dynablox.neighbour_static_s, 0.0, 60.0);
+  requireRange("dynablox.neighbour_keeps_free_s", dynablox.neighbour_keeps_free_s, 0.0, 60.0);
   if (dynablox.neighbour_radius_cells < 1 || dynablox.neighbour_radius_cells > 10) {
     fail("dynablox.neighbour_radius_cells", "must be in [1, 10]");
   }

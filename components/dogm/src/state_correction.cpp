@@ -44,15 +44,29 @@ std::size_t StateCorrection::apply(MeasurementGrid& meas, const ParticleSet& par
   return changed;
 }
 
+FalseStaticDetector::Counts FalseStaticDetector::countsAt(const DynabloxParams& p, double rate_hz) {
+  Counts n;
+  n.t_free = p.t_free_observations;
+  if (!(rate_hz > 0.0) || !std::isfinite(rate_hz)) return n;
+  const auto count = [&](double t_s, int lo) {
+    if (!(t_s > 0.0)) return 0;
+    return static_cast<int>(std::clamp(std::llround(t_s * rate_hz), static_cast<long long>(lo), 250LL));
+  };
+  n.t_static = std::max(1, count(p.t_static_s, 1));
+  n.neighbour_static = count(p.neighbour_static_s, 1);
+  n.neighbour_keeps_free = count(p.neighbour_keeps_free_s, 1);
+  return n;
+}
+
 bool FalseStaticDetector::observe(CellGrid& g, int c, bool implicit_free) const {
   const int cls = g.argmax(c);
   auto inc = [](std::uint8_t& v) {
     if (v < 255) ++v;
   };
-  const int t_static = p_.t_static_cycles;
+  const int t_static = n_.t_static;
   // A converted cell stays latched (keeps being converted) until high-confidence free space shows
   // that the object has left.
-  const bool latched = g.static_run[c] > t_static && g.free_before[c] > p_.t_free_cycles;
+  const bool latched = g.static_run[c] > t_static && g.free_before[c] > n_.t_free;
   if (cls == kF) {
     if (g.p_free[c] >= p_.free_confidence && (!implicit_free || p_.implicit_free_counts)) {
       inc(g.free_run[c]);
@@ -69,12 +83,12 @@ bool FalseStaticDetector::observe(CellGrid& g, int c, bool implicit_free) const 
     }
     inc(g.static_run[c]);
     // "static for more than T_static cycles and previously free for more than T_free cycles"
-    if (g.static_run[c] > t_static && g.free_before[c] > p_.t_free_cycles) {
+    if (g.static_run[c] > t_static && g.free_before[c] > n_.t_free) {
       g.p_dynamic[c] += g.p_static[c];
       g.p_static[c] = 0.0f;
       return true;
     }
-    if (p_.neighbour_static_cycles > 0 && g.static_run[c] >= p_.neighbour_static_cycles) {
+    if (n_.neighbour_static > 0 && g.static_run[c] >= n_.neighbour_static) {
       clearNeighbourFreeHistory(g, c);
     }
     return false;
@@ -97,7 +111,7 @@ void FalseStaticDetector::clearNeighbourFreeHistory(CellGrid& g, int c) const {
   const int r0 = std::max(0, row - r), r1 = std::min(h - 1, row + r);
   const int c0 = std::max(0, col - r), c1 = std::min(w - 1, col + r);
   const int len = c1 - c0 + 1;
-  const int keep = p_.neighbour_keeps_free_cycles;
+  const int keep = n_.neighbour_keeps_free;
   for (int y = r0; y <= r1; ++y) {
     const std::size_t row = static_cast<std::size_t>(y) * w + c0;
     if (keep <= 0) {

@@ -27,6 +27,7 @@ ObjectExtractor::ObjectExtractor(const ObjectParams& params) : p_(params) {
 
 void ObjectExtractor::reset() {
   next_id_ = 1;
+  last_frame_us_ = 0;
   tracks_.clear();
   objects_.clear();
   details_.clear();
@@ -86,7 +87,7 @@ void ObjectExtractor::gather(const GridGeometry& geom, const CellGrid& cells,
                                                      static_cast<std::size_t>(col)];
     return last != CellGrid::kNeverUs && timestamp_us - last <= max_since_us;
   };
-  const bool doppler_rule = p_.tracking.doppler_proof_frames > 0 &&
+  const bool doppler_rule = p_.tracking.doppler_proof_s > 0.0 &&
                             !cells.last_occupied_us.empty() && !cells.last_occupied_vr.empty();
   const auto doppler_us =
       static_cast<std::int64_t>(std::llround(p_.tracking.doppler_window_s / kUsToS));
@@ -331,7 +332,13 @@ void ObjectExtractor::associate(std::int64_t timestamp_us) {
     cand_track_[c] = static_cast<std::int64_t>(t);
     track_used_[t] = 1;
   }
-  const double a = p_.tracking.extent_alpha;
+  // The time this frame stands for: since the previous one (0 for the first after a reset).
+  const double frame_s =
+      last_frame_us_ > 0 && timestamp_us > last_frame_us_
+          ? static_cast<double>(timestamp_us - last_frame_us_) * kUsToS
+          : 0.0;
+  last_frame_us_ = timestamp_us;
+  const double tau_s = p_.tracking.extent_tau_s;
   objects_.clear();
   details_.clear();
   for (std::size_t c = 0; c < candidates_.size(); ++c) {
@@ -340,6 +347,9 @@ void ObjectExtractor::associate(std::int64_t timestamp_us) {
     Track* tr = nullptr;
     if (cand_track_[c] >= 0) {
       tr = &tracks_[static_cast<std::size_t>(cand_track_[c])];
+      // EMA with time constant extent_tau_s over the time since the track's last update.
+      const double dt_s = static_cast<double>(timestamp_us - tr->last_us) * kUsToS;
+      const double a = tau_s > 0.0 ? 1.0 - std::exp(-std::max(0.0, dt_s) / tau_s) : 1.0;
       tr->length_m = (1.0 - a) * tr->length_m + a * o.length_m;
       tr->width_m = (1.0 - a) * tr->width_m + a * o.width_m;
       tr->speed_mps = (1.0 - a) * tr->speed_mps + a * speed;
@@ -360,7 +370,7 @@ void ObjectExtractor::associate(std::int64_t timestamp_us) {
     tr->vx_mps = o.vx_mps;
     tr->vy_mps = o.vy_mps;
     tr->last_us = timestamp_us;
-    if (cand_details_[c].doppler) ++tr->doppler_frames;
+    if (cand_details_[c].doppler) tr->doppler_s += frame_s;
     // Motion proof over the window: the centre must have moved.
     const double win_s = p_.tracking.motion_window_s;
     bool report = true;
@@ -373,8 +383,8 @@ void ObjectExtractor::associate(std::int64_t timestamp_us) {
       while (drop + 1 < h.size() && h[drop + 1].t_us <= timestamp_us - win_us) ++drop;
       if (drop > 0) h.erase(h.begin(), h.begin() + static_cast<std::ptrdiff_t>(drop));
       if (h.front().t_us > timestamp_us - win_us) {
-        const int dpf = p_.tracking.doppler_proof_frames;
-        report = p_.tracking.report_unproven || (dpf > 0 && tr->doppler_frames >= dpf);
+        const double proof_s = p_.tracking.doppler_proof_s;
+        report = p_.tracking.report_unproven || (proof_s > 0.0 && tr->doppler_s >= proof_s);
         if (!report) ++stats_.unproven;
       } else {
         const double dt_s = static_cast<double>(timestamp_us - h.front().t_us) * kUsToS;

@@ -118,13 +118,13 @@ ObjectParams ObjectParams::fromYaml(const YAML::Node& root, const config::Source
     config::Section s = r.sub("tracking");
     s.get("gate_m", p.tracking.gate_m);
     s.get("max_coast_s", p.tracking.max_coast_s);
-    s.get("extent_alpha", p.tracking.extent_alpha);
+    s.get("extent_tau_s", p.tracking.extent_tau_s);
     s.get("keep_max_extent", p.tracking.keep_max_extent);
     s.get("motion_window_s", p.tracking.motion_window_s);
     s.get("motion_min_ratio", p.tracking.motion_min_ratio);
     s.get("motion_min_speed_mps", p.tracking.motion_min_speed_mps);
     s.get("report_unproven", p.tracking.report_unproven);
-    s.get("doppler_proof_frames", p.tracking.doppler_proof_frames);
+    s.get("doppler_proof_s", p.tracking.doppler_proof_s);
     s.get("doppler_min_speed_mps", p.tracking.doppler_min_speed_mps);
     s.get("doppler_window_s", p.tracking.doppler_window_s);
     s.finish();
@@ -172,17 +172,14 @@ void ObjectParams::validate() const {
   nonNegative("classes.two_wheeler_max_speed_mps", classes.two_wheeler_max_speed_mps);
   positive("tracking.gate_m", tracking.gate_m);
   nonNegative("tracking.max_coast_s", tracking.max_coast_s);
-  if (tracking.doppler_proof_frames < 0) fail("tracking.doppler_proof_frames", "must be >= 0");
+  nonNegative("tracking.doppler_proof_s", tracking.doppler_proof_s);
   nonNegative("tracking.doppler_min_speed_mps", tracking.doppler_min_speed_mps);
   nonNegative("tracking.doppler_window_s", tracking.doppler_window_s);
   if (tracking.doppler_window_s > 3600.0) fail("tracking.doppler_window_s", "must be <= 3600");
   nonNegative("tracking.motion_window_s", tracking.motion_window_s);
   nonNegative("tracking.motion_min_ratio", tracking.motion_min_ratio);
   nonNegative("tracking.motion_min_speed_mps", tracking.motion_min_speed_mps);
-  if (!std::isfinite(tracking.extent_alpha) || tracking.extent_alpha <= 0.0 ||
-      tracking.extent_alpha > 1.0) {
-    fail("tracking.extent_alpha", "must be in (0, 1]");
-  }
+  nonNegative("tracking.extent_tau_s", tracking.extent_tau_s);
 }
 
 }  // namespace rdogm::dogm

@@ -57,6 +57,7 @@ struct UpdateResult {
   std::size_t corrected_cells = 0;       ///< eq. 14 applied
   std::size_t held_cells = 0;            ///< free evidence withheld (state.occupied_hold_s)
   std::size_t false_static_cells = 0;    ///< converted by Radar-Dynablox
+  double scan_rate_hz = 0.0;  ///< the radar's mean scan rate since the last reset (0: first scan)
   std::size_t particles_born = 0;
   std::size_t births_refused = 0;  ///< particles not created because of max_particles
   std::size_t num_particles = 0;   ///< after the update
@@ -145,6 +146,17 @@ class DogmFilter {
   CellStateModel state_model_;
   StateCorrection correction_;
   FalseStaticDetector dynablox_;
+  /// Per radar (sensor id): its first and last scan time and its scans since the last reset; the
+  /// mean scan rate turns Radar-Dynablox's times into observation counts.
+  struct SensorClock {
+    int id = 0;
+    std::int64_t first_us = 0, last_us = 0;
+    std::uint32_t scans = 0;
+  };
+  std::vector<SensorClock> clocks_;
+  /// Notes a scan of radar `id` at t_us; returns its mean scan rate (0 before its second scan, and
+  /// after it was silent for longer than time.max_gap_s).
+  double noteScan(int id, std::int64_t t_us);
   OccupancyPrediction prediction_;
   /// compute.threads 2: the thread that runs predict() during the ISM.
   class PredictWorker;

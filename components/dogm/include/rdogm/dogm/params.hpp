@@ -88,19 +88,23 @@ struct CorrectionParams {
 
 struct DynabloxParams {
   bool enabled = true;               ///< false static detection (Radar-Dynablox)
-  int t_static_cycles = 4;           ///< T_static
-  int t_free_cycles = 12;            ///< T_free (observations of the cell)
+  /// T_static in seconds; per scan it becomes an observation count at the measured scan rate of its
+  /// radar (FalseStaticDetector::setScanRate).
+  double t_static_s = 0.2;
+  /// T_free in observations of the cell: the wall-edge flicker it rejects alternates per scan
+  /// (about 5 free, 5 static), whatever the scan rate (docs/algorithm.md 9).
+  int t_free_observations = 12;
   double free_confidence = 0.95;     ///< P(free) that counts as high-confidence free space
   double birth_max_speed_mps = 2.0;  ///< speed bound of particles born in converted cells
-  /// Dynablox's "ever-free" rule [28]: a cell static for this many observed cycles (and not
+  /// Dynablox's "ever-free" rule [28]: a cell static this long (observations at the scan rate; not
   /// converted) clears the free history of the cells within neighbour_radius_cells, so structure
   /// that has been there all along cannot reveal its own edge as "appeared in free space".
   /// 0 = off (the paper's rule as printed).
-  int neighbour_static_cycles = 10;
+  double neighbour_static_s = 0.5;
   int neighbour_radius_cells = 5;  ///< Chebyshev radius of that neighbourhood
-  /// A free history of at least this many cycles survives that rule: space observed free that
-  /// long is road, not the flickering edge of a structure (0 = every history is cleared).
-  int neighbour_keeps_free_cycles = 0;
+  /// A free history at least this long survives that rule: space observed free that long is road,
+  /// not the flickering edge of a structure (0 = every history is cleared).
+  double neighbour_keeps_free_s = 0.0;
   /// Whether implicit free space (a sector without any return, Prophet [22]) counts as
   /// high-confidence free history. false: only free space in front of a return does; a radar that
   /// missed a target says nothing about whether the target was there before.

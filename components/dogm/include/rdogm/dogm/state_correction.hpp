@@ -38,7 +38,22 @@ class StateCorrection {
 /// there, so it is dynamic. Counts observed cycles per cell (CellGrid history arrays).
 class FalseStaticDetector {
  public:
-  explicit FalseStaticDetector(const DynabloxParams& p) : p_(p) {}
+  /// The times of DynabloxParams as observation counts at one scan rate.
+  struct Counts {
+    int t_static = 255;  ///< "static for more than T_static cycles" (255: never)
+    int t_free = 255;    ///< "previously free for more than T_free cycles"
+    int neighbour_static = 0;      ///< 0: the neighbour rule is off
+    int neighbour_keeps_free = 0;  ///< 0: every free history is cleared
+  };
+  /// Counts at `rate_hz` (round(time x rate), T_static at least 1, a non-zero neighbour time
+  /// at least 1, each at most 250; T_free is a count already). rate_hz <= 0 (unknown): T_static
+  /// 255, nothing converts, the neighbour rule off.
+  static Counts countsAt(const DynabloxParams& p, double rate_hz);
+
+  explicit FalseStaticDetector(const DynabloxParams& p) : p_(p), n_(countsAt(p, 0.0)) {}
+  /// The scan rate of the radar whose scan is observed next (0: not known yet).
+  void setScanRate(double rate_hz) { n_ = countsAt(p_, rate_hz); }
+  const Counts& counts() const { return n_; }
   /// One observed cycle of cell c after the grid update; `implicit_free`: the scan's evidence for
   /// the cell was implicit free space (no return in its sector). Returns true when the cell's
   /// static probability was turned into dynamic probability.
@@ -53,6 +68,7 @@ class FalseStaticDetector {
   /// free_run and free_before of every cell within neighbour_radius_cells of c set to 0.
   void clearNeighbourFreeHistory(CellGrid& g, int c) const;
   DynabloxParams p_;
+  Counts n_;
 };
 
 }  // namespace rdogm::dogm

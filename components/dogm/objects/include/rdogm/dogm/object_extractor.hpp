@@ -115,13 +115,14 @@ class ObjectExtractor {
       double x_m, y_m;
     };
     std::vector<Sample> history;  ///< centres over the last motion window (oldest first)
-    int doppler_frames = 0;       ///< frames whose cluster had ObjectDetail::doppler
+    double doppler_s = 0.0;  ///< frame time during which its cluster had ObjectDetail::doppler
   };
   void associate(std::int64_t timestamp_us);
 
   ObjectParams p_;
   cluster::HdbscanParams hp_;
   std::uint32_t next_id_ = 1;
+  std::int64_t last_frame_us_ = 0;  ///< time of the previous frame (0: none since reset)
   std::vector<Track> tracks_;
   std::vector<ObjectState> objects_;
   std::vector<ObjectDetail> details_;

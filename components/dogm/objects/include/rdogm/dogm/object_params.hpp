@@ -102,7 +102,9 @@ struct ObjectClassParams {
 struct ObjectTrackingParams {
   double gate_m = 2.5;          ///< max distance of a cluster to a track's predicted centre
   double max_coast_s = 0.5;     ///< a track not seen for longer is deleted
-  double extent_alpha = 0.2;    ///< EMA factor of the track's length/width/speed (class rule)
+  /// Time constant of the EMA of the track's length/width/speed (class rule): each update weighs
+  /// the new value 1 - exp(-dt / extent_tau_s), dt the time since the track's last update.
+  double extent_tau_s = 0.046;
   bool keep_max_extent = true;  ///< the class rule uses the larger of EMA and the current extent
   /// Motion proof: an object is reported only when its track's centre moved over the last
   /// motion_window_s at ≥ max(motion_min_speed_mps, motion_min_ratio · its particle speed).
@@ -113,10 +115,11 @@ struct ObjectTrackingParams {
   double motion_min_speed_mps = 0.3;
   /// Report tracks younger than motion_window_s (not yet provable).
   bool report_unproven = false;
-  /// Doppler proof of a young track: reported before the motion window when in this many frames
-  /// its cluster held a cell measured occupied within doppler_window_s by a detection with
-  /// |range rate| >= doppler_min_speed_mps (0: off). Static structure has no such range rate.
-  int doppler_proof_frames = 12;
+  /// Doppler proof of a young track: reported before the motion window once its cluster held, for
+  /// this much frame time (each frame counts the time since the previous one), a cell measured
+  /// occupied within doppler_window_s by a detection with |range rate| >=
+  /// doppler_min_speed_mps (0: off). Static structure has no such range rate.
+  double doppler_proof_s = 0.12;
   double doppler_min_speed_mps = 1.0;
   double doppler_window_s = 0.1;
 };
