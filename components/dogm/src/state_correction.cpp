@@ -50,7 +50,8 @@ FalseStaticDetector::Counts FalseStaticDetector::countsAt(const DynabloxParams& 
   if (!(rate_hz > 0.0) || !std::isfinite(rate_hz)) return n;
   const auto count = [&](double t_s, int lo) {
     if (!(t_s > 0.0)) return 0;
-    return static_cast<int>(std::clamp(std::llround(t_s * rate_hz), static_cast<long long>(lo), 250LL));
+    return static_cast<int>(
+        std::clamp(std::llround(t_s * rate_hz), static_cast<long long>(lo), 250LL));
   };
   n.t_static = std::max(1, count(p.t_static_s, 1));
   n.neighbour_static = count(p.neighbour_static_s, 1);

@@ -87,8 +87,8 @@ void ObjectExtractor::gather(const GridGeometry& geom, const CellGrid& cells,
                                                      static_cast<std::size_t>(col)];
     return last != CellGrid::kNeverUs && timestamp_us - last <= max_since_us;
   };
-  const bool doppler_rule = p_.tracking.doppler_proof_s > 0.0 &&
-                            !cells.last_occupied_us.empty() && !cells.last_occupied_vr.empty();
+  const bool doppler_rule = p_.tracking.doppler_proof_s > 0.0 && !cells.last_occupied_us.empty() &&
+                            !cells.last_occupied_vr.empty();
   const auto doppler_us =
       static_cast<std::int64_t>(std::llround(p_.tracking.doppler_window_s / kUsToS));
   std::size_t i = 0;
@@ -333,10 +333,9 @@ void ObjectExtractor::associate(std::int64_t timestamp_us) {
     track_used_[t] = 1;
   }
   // The time this frame stands for: since the previous one (0 for the first after a reset).
-  const double frame_s =
-      last_frame_us_ > 0 && timestamp_us > last_frame_us_
-          ? static_cast<double>(timestamp_us - last_frame_us_) * kUsToS
-          : 0.0;
+  const double frame_s = last_frame_us_ > 0 && timestamp_us > last_frame_us_
+                             ? static_cast<double>(timestamp_us - last_frame_us_) * kUsToS
+                             : 0.0;
   last_frame_us_ = timestamp_us;
   const double tau_s = p_.tracking.extent_tau_s;
   objects_.clear();

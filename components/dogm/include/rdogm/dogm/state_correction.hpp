@@ -40,8 +40,8 @@ class FalseStaticDetector {
  public:
   /// The times of DynabloxParams as observation counts at one scan rate.
   struct Counts {
-    int t_static = 255;  ///< "static for more than T_static cycles" (255: never)
-    int t_free = 255;    ///< "previously free for more than T_free cycles"
+    int t_static = 255;            ///< "static for more than T_static cycles" (255: never)
+    int t_free = 255;              ///< "previously free for more than T_free cycles"
     int neighbour_static = 0;      ///< 0: the neighbour rule is off
     int neighbour_keeps_free = 0;  ///< 0: every free history is cleared
   };

@@ -115,7 +115,7 @@ class ObjectExtractor {
       double x_m, y_m;
     };
     std::vector<Sample> history;  ///< centres over the last motion window (oldest first)
-    double doppler_s = 0.0;  ///< frame time during which its cluster had ObjectDetail::doppler
+    double doppler_s = 0.0;       ///< frame time during which its cluster had ObjectDetail::doppler
   };
   void associate(std::int64_t timestamp_us);
 
