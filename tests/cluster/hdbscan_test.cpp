@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <map>
 #include <set>
+#include <string>
 
 #include "rdogm/cluster/hdbscan.hpp"
 #include "rdogm/cluster/oriented_box.hpp"
@@ -237,7 +238,26 @@ TEST(Hdbscan, IsDeterministic) {
   EXPECT_EQ(a.stabilities, b.stabilities);
 }
 
-TEST(Hdbscan, BoruvkaAndPrimBuildTheSameTreeEvenWithTies) {
+// Every MST algorithm returns Prim's tree, edge for edge, in the sorted order.
+void expectPrimsTree(const std::vector<Point2>& pts, const std::vector<double>& core,
+                     const std::string& what) {
+  const auto prim = mutualReachabilityMst(pts, core, MstAlgorithm::kPrim);
+  ASSERT_EQ(prim.size(), pts.empty() ? 0u : pts.size() - 1) << what;
+  for (MstAlgorithm alg :
+       {MstAlgorithm::kBoruvkaKdTree, MstAlgorithm::kShortEdgesBoruvka, MstAlgorithm::kAuto}) {
+    const auto other = mutualReachabilityMst(pts, core, alg);
+    ASSERT_EQ(other.size(), prim.size()) << what << ", algorithm " << static_cast<int>(alg);
+    EXPECT_NEAR(mstWeight(prim), mstWeight(other), 1e-6);
+    for (std::size_t i = 0; i < prim.size(); ++i) {
+      ASSERT_EQ(prim[i].a, other[i].a)
+          << what << ", algorithm " << static_cast<int>(alg) << ", edge " << i;
+      ASSERT_EQ(prim[i].b, other[i].b);
+      ASSERT_EQ(prim[i].weight, other[i].weight);
+    }
+  }
+}
+
+TEST(Hdbscan, EveryMstAlgorithmBuildsPrimsTreeEvenWithTies) {
   // Integer grid points with duplicates: many equal mutual-reachability distances.
   Rng rng(6);
   std::vector<Point2> pts;
@@ -245,24 +265,40 @@ TEST(Hdbscan, BoruvkaAndPrimBuildTheSameTreeEvenWithTies) {
     pts.push_back({std::floor(40 * rng.uniform()), std::floor(40 * rng.uniform())});
   }
   for (int k : {1, 3, 7}) {
-    const auto core = coreDistances(pts, k);
-    const auto prim = mutualReachabilityMst(pts, core, MstAlgorithm::kPrim);
-    const auto boruvka = mutualReachabilityMst(pts, core, MstAlgorithm::kBoruvkaKdTree);
-    ASSERT_EQ(prim.size(), pts.size() - 1);
-    ASSERT_EQ(boruvka.size(), prim.size());
-    EXPECT_NEAR(mstWeight(prim), mstWeight(boruvka), 1e-6);
-    for (std::size_t i = 0; i < prim.size(); ++i) {
-      ASSERT_EQ(prim[i].a, boruvka[i].a) << "k=" << k << " edge " << i;
-      ASSERT_EQ(prim[i].b, boruvka[i].b);
-      ASSERT_EQ(prim[i].weight, boruvka[i].weight);
-    }
+    expectPrimsTree(pts, coreDistances(pts, k), "ties, k=" + std::to_string(k));
   }
 }
 
+// The short-edge levels on what stops them early or never starts them: blobs 100 m apart (the
+// coarse levels' pairs exceed the bound, Borůvka joins the blobs), points on one line (a zero
+// area bounding box), coincident points, two points, and the spacing of a dense blob next to a
+// sparse spread (many levels).
+TEST(Hdbscan, ShortEdgeLevelsKeepPrimsTreeWhereTheyStopEarly) {
+  Rng rng(11);
+  std::vector<Point2> far;
+  for (int b = 0; b < 3; ++b) addBlob(far, rng, 100.0 * b, 37.0 * (b % 2), 0.8, 400);
+  for (int k : {1, 5}) expectPrimsTree(far, coreDistances(far, k), "far blobs");
+
+  std::vector<Point2> line;
+  for (int i = 0; i < 300; ++i) line.push_back({-3.0 + 0.37 * i + 0.01 * rng.uniform(), 2.5});
+  expectPrimsTree(line, coreDistances(line, 3), "line");
+
+  std::vector<Point2> same(200, Point2{4.2, -1.3});
+  expectPrimsTree(same, coreDistances(same, 4), "coincident");
+
+  const std::vector<Point2> two{{0.0, 0.0}, {3.0, 4.0}};
+  expectPrimsTree(two, coreDistances(two, 1), "two points");
+
+  std::vector<Point2> mixed;
+  addBlob(mixed, rng, 0.0, 0.0, 0.05, 600);
+  for (int i = 0; i < 300; ++i) mixed.push_back({200.0 * rng.uniform(), 150.0 * rng.uniform()});
+  for (int k : {1, 10}) expectPrimsTree(mixed, coreDistances(mixed, k), "dense and sparse");
+}
+
 // The cells of the objects extractor: 0.2 m cell centres (not exact in binary), weights 1-31, so
-// most core distances are 0 and most edges one cell long. Borůvka's Kruskal pass takes the short
-// edges; the tree must still be Prim's, edge for edge.
-TEST(Hdbscan, BoruvkaAndPrimAgreeOnWeightedGridCells) {
+// most core distances are 0 and most edges one cell long (the short-edge levels take them); the
+// tree must still be Prim's, edge for edge.
+TEST(Hdbscan, EveryMstAlgorithmAgreesOnWeightedGridCells) {
   Rng rng(8);
   std::vector<Point2> pts;
   std::vector<std::uint32_t> w;
@@ -276,16 +312,7 @@ TEST(Hdbscan, BoruvkaAndPrimAgreeOnWeightedGridCells) {
     }
   }
   for (int k : {3, 10}) {
-    const auto core = coreDistances(pts, w, k);
-    const auto prim = mutualReachabilityMst(pts, core, MstAlgorithm::kPrim);
-    const auto boruvka = mutualReachabilityMst(pts, core, MstAlgorithm::kBoruvkaKdTree);
-    ASSERT_EQ(prim.size(), pts.size() - 1);
-    ASSERT_EQ(boruvka.size(), prim.size());
-    for (std::size_t i = 0; i < prim.size(); ++i) {
-      ASSERT_EQ(prim[i].a, boruvka[i].a) << "k=" << k << " edge " << i;
-      ASSERT_EQ(prim[i].b, boruvka[i].b);
-      ASSERT_EQ(prim[i].weight, boruvka[i].weight);
-    }
+    expectPrimsTree(pts, coreDistances(pts, w, k), "grid cells, k=" + std::to_string(k));
   }
 }
 

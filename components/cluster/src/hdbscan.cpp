@@ -5,6 +5,7 @@
 #include <limits>
 #include <numeric>
 #include <stdexcept>
+#include <unordered_map>
 
 #include <nanoflann.hpp>
 
@@ -122,11 +123,14 @@ class BoruvkaKdTree {
     }
   }
 
-  std::vector<MstEdge> run() {
-    std::vector<MstEdge> edges;
+  /// The MST, grown from `seed`: edges of the MST already known (e.g. its short edges) and `uf`
+  /// holding their components.
+  std::vector<MstEdge> run(std::vector<MstEdge> seed = {}, UnionFind* seeded = nullptr) {
+    std::vector<MstEdge> edges = std::move(seed);
     if (n_ < 2) return edges;
     edges.reserve(n_ - 1);
-    UnionFind uf(n_);
+    UnionFind own_uf(seeded ? 0 : n_);
+    UnionFind& uf = seeded ? *seeded : own_uf;
     std::vector<std::uint32_t> comp(n_);  // by tree position
     std::vector<EdgeKey> best(n_);        // by component root (original index)
     // Per tree position: the point's cheapest edge to another component, when known. Components
@@ -137,7 +141,7 @@ class BoruvkaKdTree {
     std::vector<double> lower(n_, 0.0);
     std::vector<std::uint32_t> pos(n_);  // tree position of an original index
     for (std::uint32_t k = 0; k < n_; ++k) pos[perm_[k]] = k;
-    std::size_t components = n_;
+    std::size_t components = n_ - edges.size();
     while (components > 1) {
       for (std::uint32_t k = 0; k < n_; ++k) comp[k] = uf.find(perm_[k]);
       labelNodes(comp);
@@ -301,6 +305,211 @@ class BoruvkaKdTree {
   const std::vector<Point2>* pts_ = nullptr;
   const std::vector<double>* core_ = nullptr;
   std::vector<std::int32_t> stack_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// The MST's short edges, level by level: at level L, the pairs of points in different components
+// closer than r_L, found with a bucket grid of side r_L (r_{L+1} = 2 r_L), and Kruskal over the
+// cheapest pair of each two components. Every edge of mutual-reachability weight ≤ r_L joins
+// two points closer than r_L, i.e. points in the same or adjacent buckets; those of weight
+// ≤ r_{L−1} lie inside components already, and of the edges between two components only the
+// cheapest can be in the MST (any other closes a cycle on which it is the heaviest). So each
+// level's Kruskal takes exactly the MST's edges of weight in (r_{L−1}, r_L] (the tie-broken order
+// makes the MST unique). A level whose bucket pairs across components would exceed
+// kPairsPerPoint per point is not run, and Borůvka joins what is left.
+constexpr std::size_t kPairsPerPoint = 64;
+
+class ShortEdgeLevels {
+ public:
+  ShortEdgeLevels(const std::vector<Point2>& pts, const std::vector<double>& core)
+      : pts_(pts), core_(core), n_(pts.size()) {}
+
+  /// The MST edges it takes (sorted), their components joined in `uf`.
+  std::vector<MstEdge> run(UnionFind& uf) {
+    std::vector<MstEdge> out;
+    if (n_ < 2) return out;
+    double min_x = kInf, min_y = kInf, max_x = -kInf, max_y = -kInf;
+    for (const Point2& p : pts_) {
+      min_x = std::min(min_x, p.x);
+      min_y = std::min(min_y, p.y);
+      max_x = std::max(max_x, p.x);
+      max_y = std::max(max_y, p.y);
+    }
+    // The base side: 1/64 of the bounding box's mean spacing (buckets far finer than the densest
+    // spot's spacing are cheap: each level costs O(n)), at least 2^-24 of its longer extent.
+    const double extent = std::max(max_x - min_x, max_y - min_y);
+    double side =
+        std::max(std::sqrt((max_x - min_x) * (max_y - min_y) / static_cast<double>(n_)) / 64.0,
+                 extent * 0x1p-24);
+    if (!(side > 0.0) || !std::isfinite(side)) return out;  // coincident points: Borůvka alone
+    comp_.resize(n_);
+    for (std::uint32_t i = 0; i < n_; ++i) comp_[i] = i;
+    baseBuckets(min_x, min_y, side);
+    out.reserve(n_ - 1);
+    std::size_t components = n_;
+    for (int level = 0; components > 1 && level < 31; ++level, side *= 2.0) {
+      if (level > 0) {
+        for (std::uint32_t i = 0; i < n_; ++i) comp_[i] = uf.find(i);
+        coarsen();
+      }
+      indexBuckets();
+      if (pairBound() > kPairsPerPoint * n_) break;
+      components -= kruskal(side * (1.0 - 1e-6), uf, out);
+      if (key_.size() == 1) break;  // one bucket: every pair was a candidate
+    }
+    return out;
+  }
+
+ private:
+  static constexpr std::uint32_t kMixed = std::numeric_limits<std::uint32_t>::max();
+
+  // Each point's bucket at level 0 (below 2^25 a side), the points sorted by bucket.
+  void baseBuckets(double min_x, double min_y, double side) {
+    keyed_.resize(n_);
+    for (std::uint32_t i = 0; i < n_; ++i) {
+      const auto bx = static_cast<std::uint64_t>(std::floor((pts_[i].x - min_x) / side));
+      const auto by = static_cast<std::uint64_t>(std::floor((pts_[i].y - min_y) / side));
+      keyed_[i] = {bx << 32 | by, i};
+    }
+    std::sort(keyed_.begin(), keyed_.end());
+  }
+
+  // The next level's buckets (twice the side: floor(q / 2) = floor(floor(q) / 2)): the keys
+  // shifted, each pair of columns 2m, 2m + 1 merged by row, so the order stays sorted in O(n).
+  void coarsen() {
+    for (auto& e : keyed_) {
+      e.first = (e.first >> 33) << 32 | ((e.first & 0xffffffffu) >> 1);
+    }
+    merged_.resize(n_);
+    std::size_t i = 0, o = 0;
+    while (i < n_) {
+      // One coarse column: the run of the old even column, then the run of the odd one, each
+      // sorted by row.
+      const std::uint64_t col = keyed_[i].first >> 32;
+      std::size_t j = i;
+      while (j < n_ && (keyed_[j].first >> 32) == col) ++j;
+      std::size_t mid = i + 1;
+      while (mid < j && keyed_[mid - 1].first <= keyed_[mid].first) ++mid;
+      std::merge(keyed_.begin() + static_cast<std::ptrdiff_t>(i),
+                 keyed_.begin() + static_cast<std::ptrdiff_t>(mid),
+                 keyed_.begin() + static_cast<std::ptrdiff_t>(mid),
+                 keyed_.begin() + static_cast<std::ptrdiff_t>(j),
+                 merged_.begin() + static_cast<std::ptrdiff_t>(o),
+                 [](const auto& x, const auto& y) { return x.first < y.first; });
+      o += j - i;
+      i = j;
+    }
+    keyed_.swap(merged_);
+  }
+
+  // The buckets of the sorted points, each with its points and their component when they
+  // share one.
+  void indexBuckets() {
+    key_.clear();
+    start_.clear();
+    uniform_.clear();
+    order_.resize(n_);
+    for (std::size_t i = 0; i < n_; ++i) {
+      const std::uint32_t c = comp_[keyed_[i].second];
+      if (i == 0 || keyed_[i].first != keyed_[i - 1].first) {
+        key_.push_back(keyed_[i].first);
+        start_.push_back(static_cast<std::uint32_t>(i));
+        uniform_.push_back(c);
+      } else if (uniform_.back() != c) {
+        uniform_.back() = kMixed;
+      }
+      order_[i] = keyed_[i].second;
+    }
+    start_.push_back(static_cast<std::uint32_t>(n_));
+    // The points' data in bucket order: the pair loops read it in sequence.
+    xs_.resize(n_);
+    ys_.resize(n_);
+    cs_.resize(n_);
+    cp_.resize(n_);
+    for (std::size_t i = 0; i < n_; ++i) {
+      const std::uint32_t v = order_[i];
+      xs_[i] = pts_[v].x;
+      ys_[i] = pts_[v].y;
+      cs_[i] = core_[v];
+      cp_[i] = comp_[v];
+    }
+  }
+
+  // f(a, b) for every bucket (a == b) and each occupied neighbour after it, leaving out pairs
+  // whose points all share one component. The neighbours in the next column are found with a
+  // pointer that only moves forward (the keys are sorted by column, then row).
+  template <class F>
+  void forBucketPairs(F&& f) const {
+    const std::size_t m = key_.size();
+    std::size_t p = 0;
+    const auto visit = [&](std::size_t a, std::size_t b) {
+      if (uniform_[a] == kMixed || uniform_[a] != uniform_[b]) f(a, b);
+    };
+    for (std::size_t a = 0; a < m; ++a) {
+      if (uniform_[a] == kMixed) f(a, a);
+      const std::uint64_t bx = key_[a] >> 32, by = key_[a] & 0xffffffffu;
+      if (a + 1 < m && key_[a + 1] == (bx << 32 | (by + 1))) visit(a, a + 1);
+      const std::uint64_t lo = (bx + 1) << 32 | (by > 0 ? by - 1 : 0);
+      const std::uint64_t hi = (bx + 1) << 32 | (by + 1);
+      p = std::max(p, a + 1);
+      while (p < m && key_[p] < lo) ++p;
+      for (std::size_t q = p; q < m && key_[q] <= hi; ++q) visit(a, q);
+    }
+  }
+
+  std::size_t pairBound() const {
+    std::size_t pairs = 0;
+    forBucketPairs([&](std::size_t a, std::size_t b) {
+      const std::size_t na = start_[a + 1] - start_[a], nb = start_[b + 1] - start_[b];
+      pairs += a == b ? na * (na - 1) / 2 : na * nb;
+    });
+    return pairs;
+  }
+
+  // Kruskal over the cheapest pair of weight ≤ r of each two components; returns the edges it
+  // added to `out` (which stays sorted: this level's weights exceed the earlier levels').
+  std::size_t kruskal(double r, UnionFind& uf, std::vector<MstEdge>& out) {
+    best_.clear();
+    const double r2 = r * r * (1.0 + 1e-9);
+    forBucketPairs([&](std::size_t a, std::size_t b) {
+      for (std::uint32_t s = start_[a]; s < start_[a + 1]; ++s) {
+        const double xi = xs_[s], yi = ys_[s], ci = cs_[s];
+        const std::uint32_t pi = cp_[s];
+        if (ci > r) continue;
+        for (std::uint32_t t = (a == b ? s + 1 : start_[b]); t < start_[b + 1]; ++t) {
+          const double dx = xi - xs_[t], dy = yi - ys_[t];
+          if (dx * dx + dy * dy > r2 || cp_[t] == pi || cs_[t] > r) continue;
+          const double w = std::max({ci, cs_[t], std::hypot(dx, dy)});
+          if (w > r) continue;
+          const std::uint64_t lo = std::min(pi, cp_[t]), hi = std::max(pi, cp_[t]);
+          const EdgeKey key = makeKey(w, order_[s], order_[t]);
+          const auto [it, inserted] = best_.try_emplace(lo << 32 | hi, key);
+          if (!inserted && keyLess(key, it->second)) it->second = key;
+        }
+      }
+    });
+    cand_.clear();
+    for (const auto& [pair, key] : best_) cand_.push_back(key);
+    std::sort(cand_.begin(), cand_.end(), keyLess);
+    std::size_t added = 0;
+    for (const EdgeKey& e : cand_) {
+      if (uf.unite(e.a, e.b)) {
+        out.push_back(MstEdge{e.a, e.b, e.w});
+        ++added;
+      }
+    }
+    return added;
+  }
+
+  const std::vector<Point2>& pts_;
+  const std::vector<double>& core_;
+  std::size_t n_;
+  std::vector<std::uint32_t> comp_, start_, uniform_, order_, cp_;
+  std::vector<double> xs_, ys_, cs_;
+  std::vector<std::uint64_t> key_;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed_, merged_;
+  std::unordered_map<std::uint64_t, EdgeKey> best_;
+  std::vector<EdgeKey> cand_;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -473,7 +682,7 @@ std::vector<MstEdge> mutualReachabilityMst(const std::vector<Point2>& points,
     throw std::invalid_argument("mutualReachabilityMst: one core distance per point");
   }
   if (algorithm == MstAlgorithm::kAuto) {
-    algorithm = points.size() < 512 ? MstAlgorithm::kPrim : MstAlgorithm::kBoruvkaKdTree;
+    algorithm = points.size() < 128 ? MstAlgorithm::kPrim : MstAlgorithm::kShortEdgesBoruvka;
   }
   std::vector<MstEdge> edges;
   if (algorithm == MstAlgorithm::kPrim) {
@@ -481,8 +690,16 @@ std::vector<MstEdge> mutualReachabilityMst(const std::vector<Point2>& points,
     std::sort(edges.begin(), edges.end(), [](const MstEdge& x, const MstEdge& y) {
       return keyLess(EdgeKey{x.weight, x.a, x.b}, EdgeKey{y.weight, y.a, y.b});
     });
-  } else {
+  } else if (algorithm == MstAlgorithm::kBoruvkaKdTree) {
     edges = BoruvkaKdTree(points, core_distances).run();
+  } else {
+    UnionFind uf(points.size());
+    std::vector<MstEdge> short_edges = ShortEdgeLevels(points, core_distances).run(uf);
+    if (short_edges.size() + 1 < points.size()) {  // Borůvka joins the rest and sorts
+      edges = BoruvkaKdTree(points, core_distances).run(std::move(short_edges), &uf);
+    } else {  // Kruskal's order is the sorted order
+      edges = std::move(short_edges);
+    }
   }
   return edges;
 }

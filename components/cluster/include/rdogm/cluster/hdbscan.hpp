@@ -2,10 +2,11 @@
 // particles of a DOGM's dynamic cells.
 //
 // Steps: core distances (k-NN on a nanoflann KD-tree) → minimum spanning tree of the mutual-
-// reachability graph (KD-tree Borůvka, or Prim O(n²) for small n) → single-linkage dendrogram →
-// condensed tree (min_cluster_size) → excess-of-mass (or leaf) selection → labels.
+// reachability graph (its short edges by Kruskal over bucket-grid pairs, the rest by KD-tree
+// Borůvka; Prim O(n²) for small n) → single-linkage dendrogram → condensed tree
+// (min_cluster_size) → excess-of-mass (or leaf) selection → labels.
 // Deterministic: ties between equal edge weights are broken by point index everywhere, so the MST
-// is unique and both MST algorithms return the same tree.
+// is unique and every MST algorithm returns the same tree.
 //
 // Weighted points: point i may stand for weights[i] ≥ 1 coincident points (e.g. a grid cell and
 // the count of its particles). Core distances count weights (the distance at which the summed
@@ -30,9 +31,13 @@ enum class ClusterSelection {
 };
 
 enum class MstAlgorithm {
-  kAuto,           ///< Prim below 512 points, else Borůvka
+  kAuto,           ///< Prim below 128 points, else kShortEdgesBoruvka
   kPrim,           ///< O(n²) time, O(n) memory, no tree
   kBoruvkaKdTree,  ///< Borůvka with a KD-tree nearest-other-component search, ~O(n log² n)
+  /// Kruskal level by level over the pairs of points closer than a bucket grid's side (the side
+  /// doubling each level), then KD-tree Borůvka between the components left when a level's
+  /// pairs would exceed 64 per point
+  kShortEdgesBoruvka,
 };
 
 struct HdbscanParams {
