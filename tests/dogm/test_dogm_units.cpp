@@ -229,7 +229,7 @@ TEST(StateCorrection, RangeRateGateKeepsParticlesThatDoNotExplainTheCellsRangeRa
       mg.m_d[c - 1] = 0.0f;
     }
     CorrectionParams p = DogmParams::defaults().correction;
-    ASSERT_DOUBLE_EQ(p.range_rate_gate_mps, 0.0);  // shipped: eq. 14 as printed
+    ASSERT_DOUBLE_EQ(p.range_rate_gate_mps, 0.5);  // shipped (docs/algorithm.md 8)
     p.range_rate_gate_mps = gate;
     for (std::size_t k = 0; k < 2; ++k) kernel::correctCell(p, mg, k, ps, &dets, 0.0, 0.0);
     out_s[0] = mg.m_s[0];

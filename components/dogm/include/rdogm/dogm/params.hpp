@@ -83,7 +83,7 @@ struct CorrectionParams {
   double velocity_sigma_mps = 0.5;  ///< ... and its softness
   /// The cell's particles correct it only when their mean velocity, seen along the line of sight
   /// of the cell's detection, is within this of its range rate; 0 = always (eq. 14 as printed).
-  double range_rate_gate_mps = 0.0;
+  double range_rate_gate_mps = 0.5;
 };
 
 struct DynabloxParams {
