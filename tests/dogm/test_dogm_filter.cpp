@@ -197,10 +197,11 @@ struct ArcOutcome {
 };
 
 // 10 scans approaching (range rate -3 m/s, dynamic), then 20 scans (1 s) of purely tangential
-// motion at 8.3 m/s: range rate exactly 0.
-ArcOutcome runArc(Mode mode) {
+// motion at 8.3 m/s: range rate exactly 0. gate: correction.range_rate_gate_mps (< 0: shipped).
+ArcOutcome runArc(Mode mode, double gate = -1.0) {
   DogmParams p = DogmParams::defaults();
   p.applyMode(mode);
+  if (gate >= 0.0) p.correction.range_rate_gate_mps = gate;
   DogmFilter f(p, 7);
   const SensorMount m = frontRadar();
   const EgoState e = ego(0, 0, 0);
@@ -225,13 +226,22 @@ ArcOutcome runArc(Mode mode) {
   return o;
 }
 
+// Eq. 14 as printed (no range-rate gate) keeps the tangential target dynamic; HSBOF-RS (no
+// correction) lets it turn static. With the shipped gate (0.5 m/s) the particles born at −3 m/s
+// radial fail it right after the turn, until eq. 16 and resampling have moved them to the new
+// motion: fewer of the cells stay dynamic (seeds 1–12: 0.32–0.84, mean 0.56; as printed
+// 0.74–1.00, mean 0.92; docs/algorithm.md 8), still more than static, unlike HSBOF-RS.
 TEST(DogmFilter, TangentialTargetWithZeroRangeRateStaysDynamicOnlyInRadarCentric) {
+  const ArcOutcome printed = runArc(Mode::kRadarCentric, 0.0);
   const ArcOutcome rc = runArc(Mode::kRadarCentric);
   const ArcOutcome hs = runArc(Mode::kHsbofRs);
-  std::cout << "arc radar_centric dyn " << rc.dyn << " static " << rc.stat << "; hsbof_rs dyn "
+  std::cout << "arc radar_centric as printed dyn " << printed.dyn << " static " << printed.stat
+            << "; shipped gate dyn " << rc.dyn << " static " << rc.stat << "; hsbof_rs dyn "
             << hs.dyn << " static " << hs.stat << "\n";
-  EXPECT_GE(rc.dyn, 0.7);
-  EXPECT_LE(rc.stat, 0.1);
+  EXPECT_GE(printed.dyn, 0.7);
+  EXPECT_LE(printed.stat, 0.1);
+  EXPECT_GE(rc.dyn, 0.45);  // seed 7: 0.53
+  EXPECT_LE(rc.stat, 0.25);  // seed 7: 0.16
   EXPECT_GE(hs.stat, 0.5);
   EXPECT_LE(hs.dyn, 0.2);
 }
