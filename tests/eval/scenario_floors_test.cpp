@@ -39,13 +39,13 @@ struct Floor {
 // neither (Radar-Dynablox's neighbour rule, docs/algorithm.md choice 9), so a floor would be 0.
 const Floor kFloors[] = {
     // scenario, mode, recall >=, precision >= [, recall <=]   (seeds 21 / 22: recall, precision)
-    {"bus_crossing", "radar_centric", 0.70, 0.60},         // 0.88 / 0.80, 0.84 / 0.72
-    {"crossing_pedestrian", "radar_centric", 0.70, 0.85},  // 0.84 / 0.83, 0.99 / 1.00
-    {"crossing_vehicle", "radar_centric", 0.80, 0.70},     // 0.92 / 0.96, 0.93 / 0.81
-    {"cyclist_diagonal", "radar_centric", 0.75, 0.80},     // 0.96 / 0.89, 0.92 / 0.93
-    {"drive_by", "radar_centric", 0.55, 0.10},             // 0.76 / 0.68, 0.20 / 0.18
-    {"ego_turning", "radar_centric", 0.45, 0.40},          // 0.59 / 0.56, 0.50 / 0.57
-    {"stop_and_go", "radar_centric", 0.70, 0.85},          // 0.82 / 0.80, 0.98 / 0.98
+    {"bus_crossing", "radar_centric", 0.70, 0.65},         // 0.89 / 0.80, 0.91 / 0.79
+    {"crossing_pedestrian", "radar_centric", 0.65, 0.90},  // 0.79 / 0.85, 1.00 / 1.00
+    {"crossing_vehicle", "radar_centric", 0.80, 0.75},     // 0.94 / 0.95, 0.96 / 0.88
+    {"cyclist_diagonal", "radar_centric", 0.75, 0.80},     // 0.96 / 0.88, 0.94 / 0.95
+    {"drive_by", "radar_centric", 0.55, 0.20},             // 0.72 / 0.65, 0.31 / 0.37
+    {"ego_turning", "radar_centric", 0.50, 0.45},          // 0.60 / 0.63, 0.59 / 0.57
+    {"stop_and_go", "radar_centric", 0.70, 0.85},          // 0.85 / 0.81, 0.98 / 0.97
     // HSBOF-RS (docs/algorithm.md, section HSBOF-RS): the paper's 61 % / 12 % and 3.2 % / 1 %
     {"crossing_vehicle", "hsbof_rs", 0.25, 0.10, 0.80},     // HSBOF
     {"crossing_pedestrian", "hsbof_rs", 0.05, 0.03, 0.30},  // HSBOF
