@@ -295,6 +295,28 @@ TEST(Hdbscan, ShortEdgeLevelsKeepPrimsTreeWhereTheyStopEarly) {
   for (int k : {1, 10}) expectPrimsTree(mixed, coreDistances(mixed, k), "dense and sparse");
 }
 
+// Duplicate points on a coarse lattice, blobs up to a thousand lattice steps apart, far from the
+// origin: many edges of exactly the same weight, which only the index order separates. A KD-tree
+// box distance (sqrt of a sum of squares) may round a hair above the hypot of the points inside
+// it; the search must not prune a subtree for that.
+TEST(Hdbscan, EveryMstAlgorithmBuildsPrimsTreeOnFarDuplicates) {
+  Rng rng(23);
+  for (int it = 0; it < 120; ++it) {
+    const double off = std::pow(10.0, 4.0 + 3.0 * rng.uniform());
+    const double scale = std::pow(10.0, 3.0 * rng.uniform());
+    const int blobs = 2 + static_cast<int>(4.0 * rng.uniform());
+    const int n = 60 + static_cast<int>(200.0 * rng.uniform());
+    std::vector<Point2> pts;
+    for (int i = 0; i < n; ++i) {
+      const int b = i % blobs;
+      const double cx = off + b * scale * (b % 2 ? 1000.0 : 10.0), cy = 0.5 * off + 3.0 * b * scale;
+      pts.push_back({cx + std::floor(5.0 * rng.uniform()) * scale,
+                     cy + std::floor(5.0 * rng.uniform()) * scale});
+    }
+    expectPrimsTree(pts, coreDistances(pts, 1), "far duplicates " + std::to_string(it));
+  }
+}
+
 // The cells of the objects extractor: 0.2 m cell centres (not exact in binary), weights 1-31, so
 // most core distances are 0 and most edges one cell long (the short-edge levels take them); the
 // tree must still be Prim's, edge for edge.

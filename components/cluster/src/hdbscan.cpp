@@ -268,8 +268,11 @@ class BoruvkaKdTree {
       const Node& nd = nodes_[static_cast<std::size_t>(stack_.back())];
       stack_.pop_back();
       if (nd.comp == c) continue;
+      // The box distance (sqrt of a sum of squares) can round above the hypot of a point in the
+      // box: a margin far above that rounding keeps a subtree with an edge of the same weight
+      // and a lower key (duplicate points) in the search.
       const double lb = std::max({qc, nd.min_core, boxDist(nd, qx, qy)});
-      if (lb > best.w) continue;
+      if (lb > best.w * (1.0 + 1e-12)) continue;
       if (nd.left < 0) {
         // The exact distance (hypot) only for points that the squared distance cannot rule out
         // (with a margin far above the rounding of either): the same edges, fewer hypot calls.
