@@ -240,7 +240,7 @@ TEST(DogmFilter, TangentialTargetWithZeroRangeRateStaysDynamicOnlyInRadarCentric
             << hs.dyn << " static " << hs.stat << "\n";
   EXPECT_GE(printed.dyn, 0.7);
   EXPECT_LE(printed.stat, 0.1);
-  EXPECT_GE(rc.dyn, 0.45);  // seed 7: 0.53
+  EXPECT_GE(rc.dyn, 0.45);   // seed 7: 0.53
   EXPECT_LE(rc.stat, 0.25);  // seed 7: 0.16
   EXPECT_GE(hs.stat, 0.5);
   EXPECT_LE(hs.dyn, 0.2);
