@@ -41,7 +41,7 @@ correction:
   d_l: 0.5                      # eq. 14, paper value
   velocity_threshold_mps: 0.5   # P(v != 0) of a cell from its mean particle speed: threshold
   velocity_sigma_mps: 0.5       # ... and softness of that step
-  range_rate_gate_mps: 0.5      # the particles correct a cell only if their mean velocity along its line of sight is within this of its range rate (parked cars no longer turn dynamic by particles that smeared in); 0 = eq. 14 as printed (docs/algorithm.md 8)
+  range_rate_gate_mps: 0.5      # the particles correct a cell only if their mean velocity along its line of sight is within this of its range rate (particles that smeared into a parked car's cells do not turn them dynamic); 0 = eq. 14 as printed (docs/algorithm.md 8)
 
 multipath:                    # moving detections behind a static surface with a mover at their mirror image are ghosts (docs/algorithm.md 23)
   static_p_min: 0.0             # P(static) of a cell on the line of sight that makes a surface; 0 = off
