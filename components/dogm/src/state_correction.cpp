@@ -48,14 +48,14 @@ FalseStaticDetector::Counts FalseStaticDetector::countsAt(const DynabloxParams& 
   Counts n;
   n.t_free = p.t_free_observations;
   if (!(rate_hz > 0.0) || !std::isfinite(rate_hz)) return n;
-  const auto count = [&](double t_s, int lo) {
+  // A positive time is at least one observation; 0 stays 0 (off).
+  const auto count = [&](double t_s) {
     if (!(t_s > 0.0)) return 0;
-    return static_cast<int>(
-        std::clamp(std::llround(t_s * rate_hz), static_cast<long long>(lo), 250LL));
+    return static_cast<int>(std::clamp(std::llround(t_s * rate_hz), 1LL, 250LL));
   };
-  n.t_static = std::max(1, count(p.t_static_s, 1));
-  n.neighbour_static = count(p.neighbour_static_s, 1);
-  n.neighbour_keeps_free = count(p.neighbour_keeps_free_s, 1);
+  n.t_static = std::max(1, count(p.t_static_s));
+  n.neighbour_static = count(p.neighbour_static_s);
+  n.neighbour_keeps_free = count(p.neighbour_keeps_free_s);
   return n;
 }
 
