@@ -32,6 +32,7 @@ state:
   sigma_d_m: 1.0              # eq. 6, paper value
   vr_threshold_mps: 0.5       # |v_r| above it counts as moving (paper Fig. 4)
   vr_noise_floor_mps: 0.1     # lower bound of the range-rate noise in P(v_r != 0) = Phi((|v_r| - thr) / sigma)
+  evidence_reference_rate_hz: 12.0 # a scan of a radar slower than this (measured rate f) counts as 12 / f scans of its evidence (unknown U -> U^(12/f)): the evidence rules were chosen at 13-20 Hz; 0 = off (docs/algorithm.md 7)
   conflict_to_unknown: 1.0    # grid update: share of conflicting mass given to unknown (1 Yager, 0 Dempster); docs/algorithm.md 7
   free_mass_max: 1.0          # free evidence of one scan is at most this (a radar misses targets); 1 = eq. 7 as is
   occupied_hold_s: 0.2        # a miss within this time of an occupied measurement of the cell is no free evidence; 0 = off (docs/algorithm.md 6)
@@ -67,6 +68,7 @@ dynablox:
 particles:
   max_particles: 200000              # hard cap of the pool (births beyond it are refused and counted)
   birth_per_cell: 8                  # particles created in each newly dynamic cell (keeps the pool near the paper's < 10k)
+  birth_decision: argmax             # a cell is dynamic for the births when: argmax (dynamic the most probable of the four states) | pignistic (more dynamic than free and than static mass; docs/algorithm.md 10)
   birth_max_distance_m: 0.5          # births only in cells within this distance of their detection
   birth_fit_share: 0.75              # share of births with the tangential velocity of a range-rate fit (docs/algorithm.md 11); 0 = all from the uniform prior
   birth_fit_radius_m: 2.0            # the fit uses the moving detections this close to the cell's detection

@@ -66,3 +66,7 @@ tracking:
   doppler_proof_s: 0.12
   doppler_min_speed_mps: 1.0
   doppler_window_s: 0.1
+  # Every look-back window above (cells.max_since_occupied_s, doppler_window_s, motion_window_s,
+  # max_coast_s) is at least this many scan periods of the slowest radar as the filter measures
+  # them (0.6 s at nuScenes' 2 Hz key frames; none of them changes at 13 Hz or faster). 0 = as written.
+  min_scan_periods: 1.2

@@ -57,6 +57,25 @@ sensor_sets:
        min_range_m: 0.2, max_range_m: 70.0, rate_hz: 13.0, phase_s: 0.062,
        range_std_m: 0.10, azimuth_std_deg: 1.0, range_rate_std_mps: 0.12}
 
+  # The same five ARS 408-21 at nuScenes' key-frame rate (2 Hz, the rate of a nuScenes scene
+  # without sweeps): each key frame's five scans within 50 ms (scene-0916's median spread 53 ms).
+  ars408_keyframes:
+    - {id: 1, name: radar_front, x_m: 3.412, y_m: 0.000, yaw_deg: 0.20, fov_half_deg: 60.0,
+       min_range_m: 0.2, max_range_m: 70.0, rate_hz: 2.0, phase_s: 0.000,
+       range_std_m: 0.10, azimuth_std_deg: 1.0, range_rate_std_mps: 0.12}
+    - {id: 2, name: radar_front_left, x_m: 2.422, y_m: 0.800, yaw_deg: 88.36, fov_half_deg: 60.0,
+       min_range_m: 0.2, max_range_m: 70.0, rate_hz: 2.0, phase_s: 0.028,
+       range_std_m: 0.10, azimuth_std_deg: 1.0, range_rate_std_mps: 0.12}
+    - {id: 3, name: radar_front_right, x_m: 2.422, y_m: -0.800, yaw_deg: -90.98, fov_half_deg: 60.0,
+       min_range_m: 0.2, max_range_m: 70.0, rate_hz: 2.0, phase_s: 0.045,
+       range_std_m: 0.10, azimuth_std_deg: 1.0, range_rate_std_mps: 0.12}
+    - {id: 4, name: radar_back_left, x_m: -0.562, y_m: 0.628, yaw_deg: 174.41, fov_half_deg: 60.0,
+       min_range_m: 0.2, max_range_m: 70.0, rate_hz: 2.0, phase_s: 0.027,
+       range_std_m: 0.10, azimuth_std_deg: 1.0, range_rate_std_mps: 0.12}
+    - {id: 5, name: radar_back_right, x_m: -0.562, y_m: -0.618, yaw_deg: -176.11, fov_half_deg: 60.0,
+       min_range_m: 0.2, max_range_m: 70.0, rate_hz: 2.0, phase_s: 0.019,
+       range_std_m: 0.10, azimuth_std_deg: 1.0, range_rate_std_mps: 0.12}
+
 radar_model:
   # A target of this RCS is detected up to the sensor's max_range_m; others up to
   # max_range_m · 10^((rcs − reference)/40) (radar equation, R ∝ σ^(1/4)).

@@ -207,16 +207,28 @@ TEST(DogmSim, DriveByReadsBackConsistently) { checkConsistency("drive_by"); }
 TEST(DogmSim, EgoTurningReadsBackConsistently) { checkConsistency("ego_turning"); }
 TEST(DogmSim, StopAndGoReadsBackConsistently) { checkConsistency("stop_and_go"); }
 
+namespace {
+// Every sensor set of config/sim/sensors.yaml: its radar count and a lower bound of each radar's
+// scan rate (13-20 Hz; the key-frame set 2 Hz).
+struct SensorSetSpec {
+  const char* name;
+  std::size_t radars;
+  double min_rate_hz;
+};
+const SensorSetSpec kSensorSets[] = {{"paper", 5, 10.0},
+                                     {"radarscenes", 4, 10.0},
+                                     {"ars408", 5, 10.0},
+                                     {"ars408_keyframes", 5, 1.5}};
+}  // namespace
+
 TEST(DogmSim, EveryShippedScenarioRunsWithEverySensorSet) {
   const std::vector<std::string> names = rdogm::sim::shippedScenarios(RDOGM_CONFIG_DIR);
   const std::vector<std::string> expected{
       "bus_crossing", "crossing_pedestrian",     "crossing_vehicle", "cyclist_diagonal", "drive_by",
       "ego_turning",  "pedestrian_stepping_out", "slow_pedestrian",  "stop_and_go",      "urban"};
   EXPECT_EQ(names, expected);
-  const std::map<std::string, std::size_t> sensors_of{
-      {"paper", 5}, {"radarscenes", 4}, {"ars408", 5}};
   for (const std::string& name : names) {
-    for (const auto& [set, n] : sensors_of) {
+    for (const auto& [set, n, min_rate_hz] : kSensorSets) {
       SCOPED_TRACE(name + " / " + set);
       const fs::path out = tempRoot() / ("all_" + name + "_" + set);
       const RunResult r = runSim("--scenario " + name + " --sensors " + set +
@@ -225,7 +237,8 @@ TEST(DogmSim, EveryShippedScenarioRunsWithEverySensorSet) {
       const auto ds = rs::Dataset::open(out.string());
       EXPECT_EQ(ds.sensors().size(), n);
       auto reader = rs::SequenceReader::open(ds, "sequence_1");
-      EXPECT_GT(reader.scanTimestamps().size(), 10u * n);  // every radar at 13-20 Hz for 1 s
+      // every radar at its rate for 1 s (1 % of the scans missing)
+      EXPECT_GT(static_cast<double>(reader.scanTimestamps().size()), min_rate_hz * n);
     }
   }
 }
@@ -551,10 +564,8 @@ TEST(DogmSimScattering, StopAndGoReadsBackConsistently) {
 }
 
 TEST(DogmSimScattering, EveryShippedScenarioRunsWithEverySensorSetAndNamesTheModel) {
-  const std::map<std::string, std::size_t> sensors_of{
-      {"paper", 5}, {"radarscenes", 4}, {"ars408", 5}};
   for (const std::string& name : rdogm::sim::shippedScenarios(RDOGM_CONFIG_DIR)) {
-    for (const auto& [set, n] : sensors_of) {
+    for (const auto& [set, n, min_rate_hz] : kSensorSets) {
       SCOPED_TRACE(name + " / " + set);
       const fs::path out = tempRoot() / ("scat_" + name + "_" + set);
       const RunResult r = runSim("--scenario " + name + " --sensors " + set +
@@ -563,10 +574,10 @@ TEST(DogmSimScattering, EveryShippedScenarioRunsWithEverySensorSetAndNamesTheMod
       const auto ds = rs::Dataset::open(out.string());
       EXPECT_EQ(ds.sensors().size(), n);
       auto reader = rs::SequenceReader::open(ds, "sequence_1");
-      // Every radar at 13–20 Hz for 1 s; without the outline model's uniform clutter a radar that
+      // Every radar at its rate for 1 s; without the outline model's uniform clutter a radar that
       // looks at nothing has empty scans (about half of them: no clutter clump, e^−0.7).
-      EXPECT_GT(reader.numScenes(), 10u * n);
-      EXPECT_GT(reader.scanTimestamps().size(), 4u * n);
+      EXPECT_GT(static_cast<double>(reader.numScenes()), min_rate_hz * n);
+      EXPECT_GT(static_cast<double>(reader.scanTimestamps().size()), 0.4 * min_rate_hz * n);
       std::ifstream in(out / "sensors.json");
       const auto j = nlohmann::json::parse(in);
       for (const auto& [key, sensor] : j.items())

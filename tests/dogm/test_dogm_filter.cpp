@@ -446,6 +446,96 @@ TEST(DogmFilter, TargetWithRangeRate5mpsIsDynamicWithinTwoScans) {
   EXPECT_NEAR(vr_sum / p.size(), 5.0, 1.0);
 }
 
+// particles.birth_decision: one scan of a moving target leaves its cells at most f_d(0) = 0.40
+// dynamic (eqs. 6, 12) against 0.60 unknown, so the four-state argmax gives no birth before a
+// second hit of the same cell (at 2 Hz a car is metres away by then); the pignistic decision (more
+// dynamic than free and than static mass) gives births on the first scan, in the target's cells
+// only.
+TEST(DogmFilter, PignisticBirthDecisionSeedsParticlesOnTheFirstScanOfAMovingTarget) {
+  const SensorMount m = frontRadar();
+  const EgoState e = ego(0, 0, 0);
+  const auto d = segment(e, m, 15.0, -1.0, 15.0, 1.0, 0.2, 5.0, 0.0);
+  for (const BirthDecision rule : {BirthDecision::kArgmax, BirthDecision::kPignistic}) {
+    DogmParams p = DogmParams::defaults();
+    p.particles.birth_decision = rule;
+    DogmFilter f(p, 1);
+    const UpdateResult r = f.update(scan(0, m, e, d));
+    ASSERT_EQ(r.status, UpdateStatus::kOk);
+    ASSERT_EQ(invariantViolation(f), "");
+    const CellGrid& g = f.cells();
+    const int c = f.geometry().cellIndex(15.0, 0.0);
+    EXPECT_LE(g.p_dynamic[c], 0.41f);
+    EXPECT_GT(g.p_dynamic[c], g.p_free[c] + g.p_static[c]);
+    if (rule == BirthDecision::kArgmax) {
+      EXPECT_EQ(r.particles_born, 0u);
+      continue;
+    }
+    EXPECT_GT(f.particles().cellCount(c), 0u);
+    EXPECT_GE(r.particles_born, 10u * static_cast<std::size_t>(p.particles.birth_per_cell));
+    const ParticleSet& ps = f.particles();
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      ASSERT_NEAR(ps.x_m[i], 15.0, 0.5 + p.particles.birth_max_distance_m) << "particle " << i;
+      ASSERT_LE(std::fabs(ps.y_m[i]), 1.0 + 0.5 + p.particles.birth_max_distance_m);
+    }
+  }
+}
+
+// state.evidence_reference_rate_hz: a scan of a radar measured slower than the reference (f) counts
+// as reference / f scans of its evidence: in every measured cell the unknown mass U becomes
+// U^(reference / f) and the free, static and dynamic masses keep their proportions. A radar at the
+// reference rate or faster is untouched (bit-identical grid), and so is a radar's first scan (rate
+// not yet measured).
+TEST(DogmFilter, ASlowRadarsScanCountsAsReferenceOverItsRateScansOfEvidence) {
+  const SensorMount m = frontRadar();
+  const EgoState e = ego(0, 0, 0);
+  const auto run = [&](double ref_hz, std::int64_t step_us, int scans, DogmFilter*& out) {
+    DogmParams p = DogmParams::defaults();
+    p.state.evidence_reference_rate_hz = ref_hz;
+    out = new DogmFilter(p, 3);
+    for (int k = 0; k < scans; ++k) {
+      const double x = 15.0 + 5.0 * k * step_us * 1e-6;
+      const auto d = segment(e, m, x, -1.0, x, 1.0, 0.2, 5.0, 0.0);
+      EXPECT_EQ(out->update(scan(k * step_us, m, e, d)).status, UpdateStatus::kOk);
+    }
+  };
+  DogmFilter *a = nullptr, *b = nullptr;
+  // 20 Hz: the reference 12 Hz changes nothing.
+  run(0.0, 50'000, 6, a);
+  run(12.0, 50'000, 6, b);
+  EXPECT_EQ(a->cells().p_dynamic, b->cells().p_dynamic);
+  EXPECT_EQ(a->cells().p_free, b->cells().p_free);
+  EXPECT_EQ(a->cells().p_unknown, b->cells().p_unknown);
+  EXPECT_EQ(a->numParticles(), b->numParticles());
+  delete a;
+  delete b;
+  // 2 Hz, second scan (rate measured 2 Hz): power 6 in every measured cell.
+  run(0.0, 500'000, 2, a);
+  run(12.0, 500'000, 2, b);
+  const MeasurementGrid& ma = a->lastMeasurement();
+  const MeasurementGrid& mb = b->lastMeasurement();
+  ASSERT_EQ(ma.size(), mb.size());
+  ASSERT_GT(ma.size(), 100u);
+  std::size_t occupied = 0;
+  for (std::size_t k = 0; k < ma.size(); ++k) {
+    ASSERT_EQ(ma.cell[k], mb.cell[k]);
+    const double u = ma.m_u[k];
+    EXPECT_NEAR(mb.m_u[k], std::pow(u, 6.0), 1e-5) << "cell " << ma.cell[k];
+    if (u >= 1.0) continue;
+    const double g = (1.0 - std::pow(u, 6.0)) / (1.0 - u);
+    EXPECT_NEAR(mb.m_f[k], g * ma.m_f[k], 1e-5);
+    EXPECT_NEAR(mb.m_s[k], g * ma.m_s[k], 1e-5);
+    EXPECT_NEAR(mb.m_d[k], g * ma.m_d[k], 1e-5);
+    if (ma.cls[k] == MeasClass::kOccupied && ma.m_d[k] > 0.3f) {
+      ++occupied;
+      EXPECT_GT(mb.m_d[k], 0.8f) << "one 2 Hz hit of 0.3+ dynamic evidence";  // 1 - 0.7^6 = 0.88
+    }
+  }
+  EXPECT_GT(occupied, 5u);
+  EXPECT_EQ(invariantViolation(*b), "");
+  delete a;
+  delete b;
+}
+
 // HSBOF-RS (particles: global_budget): the set is global_budget particles after every update;
 // each update draws global_birth_share of it anew, in the cells with new-born dynamic mass, with
 // velocities from the uniform prior (no range rate); the particles whose velocity predicts them
@@ -623,17 +713,27 @@ TEST(DogmFilter, SlowObjectInLongFreeSpaceTurnsDynamicByDynabloxAfterTStatic) {
 
 // UpdateResult::scan_rate_hz: each radar's mean rate since the filter started, 0 on its first scan;
 // a radar silent for longer than time.max_gap_s (1 s) while others go on is measured anew.
+// longestScanPeriodS: the slowest of the radars heard within max_gap_s.
 TEST(DogmFilter, EachRadarsScanRateIsMeasuredAndRestartsAfterASilence) {
   DogmFilter f(DogmParams::defaults(), 1);
   const SensorMount m1 = frontRadar(1), m2 = frontRadar(2, 0.5);
   const EgoState e = ego(0, 0, 0);
   std::vector<double> r1, r2;
+  EXPECT_EQ(f.longestScanPeriodS(), 0.0);
   for (int k = 0; k < 60; ++k) {  // radar 1 at 20 Hz throughout; radar 2 at 10 Hz, silent 1-2.5 s
     const std::int64_t t = k * kStepUs;
     r1.push_back(f.update(scan(t, m1, e, {})).scan_rate_hz);
     const bool r2_on = k % 2 == 0 && (t < 1000000 || t >= 2500000);
     if (r2_on) r2.push_back(f.update(scan(t + 1000, m2, e, {})).scan_rate_hz);
+    if (k == 1) {
+      EXPECT_NEAR(f.longestScanPeriodS(), 0.05, 1e-12) << "radar 2 not measured yet";
+    } else if (k == 18) {
+      EXPECT_NEAR(f.longestScanPeriodS(), 0.1, 1e-12);
+    } else if (k == 40) {
+      EXPECT_NEAR(f.longestScanPeriodS(), 0.05, 1e-12) << "radar 2 silent 1.1 s";
+    }
   }
+  EXPECT_NEAR(f.longestScanPeriodS(), 0.1, 1e-12);
   EXPECT_EQ(r1[0], 0.0);
   EXPECT_NEAR(r1[1], 20.0, 1e-9);
   EXPECT_NEAR(r1.back(), 20.0, 1e-9);

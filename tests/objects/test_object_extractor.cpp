@@ -445,6 +445,55 @@ TEST(ObjectExtractor, OnlyCellsNearARecentOccupiedMeasurementAreClustered) {
   }
 }
 
+// tracking.min_scan_periods: the look-back windows are at least that many scan periods of the
+// slowest radar (ExtractionInput::scan_period_s), so at 2 Hz the previous scan is inside them; at
+// 13 Hz and faster the shipped windows are unchanged.
+TEST(ObjectExtractor, LookBackWindowsWidenToTheRadarsScanPeriod) {
+  ObjectParams p = testParams();
+  p.tracking.min_scan_periods = 1.2;
+  p.tracking.max_coast_s = 0.5;
+  p.cells.max_since_occupied_s = 0.3;
+  const Blob b{-5.0, 0.0, 3.0, 1.4, 6.0, 0.0};
+  const std::int64_t t0 = 2'000'000, t1 = t0 + 550'000;  // the next scan 0.55 s later
+  // Frame ids over two frames 0.55 s apart; cells measured occupied 0.45 s before each frame.
+  const auto run = [&](double period_s, std::size_t& n0, std::size_t& n1) {
+    Scene s;
+    s.cells.enableOccupiedHold();
+    ObjectExtractor ex(p);
+    std::uint32_t id0 = 0;
+    for (const std::int64_t t : {t0, t1}) {
+      const double dx = (t - t0) * 1e-6 * b.vx;
+      s.build({{b.cx + dx, b.cy, b.length, b.width, b.vx, b.vy}}, t, t0 - 1'000'000);
+      std::fill(s.cells.last_occupied_us.begin(), s.cells.last_occupied_us.end(), t - 450'000);
+      const auto& objs = ex.extract(s.geom, s.cells, s.particles, t, period_s);
+      (t == t0 ? n0 : n1) = objs.size();
+      if (objs.empty()) continue;
+      if (t == t0) id0 = objs[0].id;
+      if (t == t1) return objs[0].id == id0;
+    }
+    return false;
+  };
+  std::size_t n0 = 9, n1 = 9;
+  // 2 Hz (0.55 s measured): windows 0.66 s. The cells measured 0.45 s ago count; the track seen
+  // 0.55 s ago keeps its id.
+  EXPECT_TRUE(run(0.55, n0, n1));
+  EXPECT_EQ(n0, 1u);
+  EXPECT_EQ(n1, 1u);
+  // As written (period unknown, or 13 Hz: 1.2 x 0.077 s is below every window): those cells are
+  // stale, no object.
+  run(0.0, n0, n1);
+  EXPECT_EQ(n0 + n1, 0u);
+  run(1.0 / 13.0, n0, n1);
+  EXPECT_EQ(n0 + n1, 0u);
+  // The coast alone (occupied rule off): 0.55 s > max_coast_s ends the track unless widened.
+  p.cells.max_since_occupied_s = 0.0;
+  EXPECT_FALSE(run(1.0 / 13.0, n0, n1));
+  EXPECT_EQ(n1, 1u);
+  EXPECT_TRUE(run(0.55, n0, n1));
+  p.tracking.min_scan_periods = 0.0;  // off: the windows as written
+  EXPECT_FALSE(run(0.55, n0, n1));
+}
+
 // Bit-equality of two doubles (== would also accept -0.0 vs 0.0).
 bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
@@ -570,6 +619,7 @@ TEST(ObjectParams, ShippedConfigLoadsAndBadValuesAreRefusedNamingTheKey) {
   };
   refused("cluster: {min_cluster_size: 1}", "cluster.min_cluster_size");
   refused("cells: {max_since_occupied_s: -0.1}", "cells.max_since_occupied_s");
+  refused("tracking: {min_scan_periods: -1}", "tracking.min_scan_periods");
   refused("tracking: {doppler_proof_s: -1}", "tracking.doppler_proof_s");
   refused("tracking: {extent_tau_s: -0.1}", "tracking.extent_tau_s");
   refused("cells: {occupied_radius_m: .nan}", "cells.occupied_radius_m");

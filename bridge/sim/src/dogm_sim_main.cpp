@@ -43,7 +43,8 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "random seed (same seed: byte-identical output)");
   app.add_option("--duration", duration_s, "simulated seconds (default: the scenario's)");
   app.add_option("--sensors", sensor_set,
-                 "sensor set of the sensors config: paper | radarscenes | ars408 (default: the "
+                 "sensor set of the sensors config: paper | radarscenes | ars408 | "
+                 "ars408_keyframes (default: the "
                  "scenario's)");
   app.add_option("--radar-model", radar_model,
                  "radar measurement model: outline (default) | scattering (section "

@@ -226,6 +226,19 @@ double DogmFilter::noteScan(int id, std::int64_t t_us) {
   return static_cast<double>(it->scans - 1) / span_s;
 }
 
+double DogmFilter::longestScanPeriodS() const {
+  const double gap_us = p_.time.max_gap_s * 1e6;
+  double longest = 0.0;
+  for (const SensorClock& k : clocks_) {
+    if (k.scans < 2) continue;
+    if (static_cast<double>(last_t_us_) - static_cast<double>(k.last_us) > gap_us) continue;
+    const double period_s =
+        (static_cast<double>(k.last_us) - static_cast<double>(k.first_us)) * 1e-6 / (k.scans - 1);
+    longest = std::max(longest, period_s);
+  }
+  return longest;
+}
+
 void DogmFilter::initAt(const EgoState& ego) {
   anchor_x_m_ = ego.x_m - 0.5 * geom_.width * geom_.resolution_m;
   anchor_y_m_ = ego.y_m - 0.5 * geom_.height * geom_.resolution_m;
@@ -649,7 +662,10 @@ void DogmFilter::birthParticles(const SensorPose& pose, std::int64_t t_us, doubl
     if (meas_.cls[k] != MeasClass::kOccupied) continue;
     if (meas_.dist_m[k] > pp.birth_max_distance_m) continue;
     const int c = meas_.cell[k];
-    if (cells_.argmax(c) != kD) continue;
+    if (!birthDynamic(cells_.p_unknown[c], cells_.p_free[c], cells_.p_static[c],
+                      cells_.p_dynamic[c])) {
+      continue;
+    }
     const std::uint32_t existing = particles_.cellCount(c);
     if (prev_argmax_dyn_[k] && existing > 0) continue;  // not newly dynamic
     if (particles_.size() + nb > pp.max_particles) {
@@ -855,11 +871,22 @@ void DogmFilter::stateStep(const SensorPose& pose, std::int64_t t_us, double vr_
         meas_.cls[k] = MeasClass::kUnknown;
         ++held;
       }
-      prev_argmax_dyn_[k] = argmax4(s.pu[i], s.pf[i], s.ps[i], s.pd[i]) == kD ? 1 : 0;
+      prev_argmax_dyn_[k] = birthDynamic(s.pu[i], s.pf[i], s.ps[i], s.pd[i]) ? 1 : 0;
       prior_pd_[k] = s.pd[i];
       if (correct &&
           kernel::correctCell(p_.correction, meas_, k, particles_, &dets_, pose.x_m, pose.y_m)) {
         ++corrected;
+      }
+      if (evidence_power_ > 1.0) {
+        const float u = meas_.m_u[k];
+        if (u > 0.0f && u < 1.0f) {
+          const auto u2 = static_cast<float>(std::pow(static_cast<double>(u), evidence_power_));
+          const float g = (1.0f - u2) / (1.0f - u);
+          meas_.m_f[k] *= g;
+          meas_.m_s[k] *= g;
+          meas_.m_d[k] *= g;
+          meas_.m_u[k] = 1.0f - meas_.m_f[k] - meas_.m_s[k] - meas_.m_d[k];
+        }
       }
     }
     block::combine(meas_, k0, nb, s, min_p, to_unknown);  // the grid update
@@ -992,6 +1019,8 @@ UpdateResult DogmFilter::update(const RadarScanData& scan) {
   // 2) cell states (eqs. 5-12), 3) measurement grid correction (eq. 14), Bayesian update, false
   // static detection: one pass over the measured cells
   converted_.clear();
+  const double ref_hz = p_.state.evidence_reference_rate_hz;
+  evidence_power_ = r.scan_rate_hz > 0.0 && r.scan_rate_hz < ref_hz ? ref_hz / r.scan_rate_hz : 1.0;
   stateStep(pose, t, scan.sensor.range_rate_std_mps, r);
   for (const std::int32_t c : converted_) converted_flag_[c] = 1;
   r.time.state_ms = msSince(t_step);

@@ -17,6 +17,9 @@ const char* ismName(IsmType t) { return t == IsmType::kRadarFov ? "radar_fov" : 
 const char* objectsCadenceName(ObjectsCadence c) {
   return c == ObjectsCadence::kWithGrid ? "with_grid" : "every_scan";
 }
+const char* birthDecisionName(BirthDecision d) {
+  return d == BirthDecision::kArgmax ? "argmax" : "pignistic";
+}
 const char* particleSchemeName(ParticleScheme s) {
   return s == ParticleScheme::kDynamicCells ? "dynamic_cells" : "global_budget";
 }
@@ -148,6 +151,7 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root, const config::Source& so
     m.get("sigma_d_m", p.state.sigma_d_m);
     m.get("vr_threshold_mps", p.state.vr_threshold_mps);
     m.get("vr_noise_floor_mps", p.state.vr_noise_floor_mps);
+    m.get("evidence_reference_rate_hz", p.state.evidence_reference_rate_hz);
     m.get("free_mass_max", p.state.free_mass_max);
     m.get("conflict_to_unknown", p.state.conflict_to_unknown);
     m.get("occupied_hold_s", p.state.occupied_hold_s);
@@ -193,6 +197,9 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root, const config::Source& so
     }
     p.particles.max_particles = static_cast<std::uint32_t>(max_particles);
     m.get("birth_per_cell", p.particles.birth_per_cell);
+    getEnum(m, "birth_decision",
+            {{"argmax", BirthDecision::kArgmax}, {"pignistic", BirthDecision::kPignistic}},
+            p.particles.birth_decision);
     m.get("birth_max_distance_m", p.particles.birth_max_distance_m);
     m.get("birth_fit_share", p.particles.birth_fit_share);
     m.get("birth_fit_radius_m", p.particles.birth_fit_radius_m);
@@ -297,6 +304,7 @@ void DogmParams::validate() const {
   requireRange("state.vr_threshold_mps", state.vr_threshold_mps, 0.0, 100.0);
   requireRange("state.vr_noise_floor_mps", state.vr_noise_floor_mps, 0.0, 100.0, true);
   requireRange("state.free_mass_max", state.free_mass_max, 0.0, 1.0);
+  requireRange("state.evidence_reference_rate_hz", state.evidence_reference_rate_hz, 0.0, 1000.0);
   requireRange("state.conflict_to_unknown", state.conflict_to_unknown, 0.0, 1.0);
   requireRange("state.occupied_hold_s", state.occupied_hold_s, 0.0, 10.0);
   requireRange("correction.s_l", correction.s_l, 0.0, 1.0);

@@ -50,28 +50,32 @@ void ExtractionInput::clear() {
 
 const std::vector<ObjectState>& ObjectExtractor::extract(const DogmFilter& filter,
                                                          std::int64_t timestamp_us) {
-  return extract(filter.geometry(), filter.cells(), filter.particles(), timestamp_us);
+  return extract(filter.geometry(), filter.cells(), filter.particles(), timestamp_us,
+                 filter.longestScanPeriodS());
 }
 
 const std::vector<ObjectState>& ObjectExtractor::extract(const GridGeometry& geom,
                                                          const CellGrid& cells,
                                                          const ParticleSet& particles,
-                                                         std::int64_t timestamp_us) {
-  gather(geom, cells, particles, timestamp_us, input_);
+                                                         std::int64_t timestamp_us,
+                                                         double scan_period_s) {
+  gather(geom, cells, particles, timestamp_us, input_, scan_period_s);
   return finish(input_);
 }
 
 void ObjectExtractor::gather(const DogmFilter& filter, std::int64_t timestamp_us,
                              ExtractionInput& out) const {
-  gather(filter.geometry(), filter.cells(), filter.particles(), timestamp_us, out);
+  gather(filter.geometry(), filter.cells(), filter.particles(), timestamp_us, out,
+         filter.longestScanPeriodS());
 }
 
 void ObjectExtractor::gather(const GridGeometry& geom, const CellGrid& cells,
                              const ParticleSet& particles, std::int64_t timestamp_us,
-                             ExtractionInput& out) const {
+                             ExtractionInput& out, double scan_period_s) const {
   out.clear();
   out.geometry = geom;
   out.timestamp_us = timestamp_us;
+  out.scan_period_s = scan_period_s;
   // 1. Particles of the dynamic cells (particles are sorted by cell).
   const std::size_t n = particles.size();
   const double min_speed2 = p_.cells.min_cell_speed_mps * p_.cells.min_cell_speed_mps;
@@ -79,8 +83,8 @@ void ObjectExtractor::gather(const GridGeometry& geom, const CellGrid& cells,
   // that particles carry into cells no scan has seen occupied lately (unobserved space, the
   // smear of untested birth velocities) does not make an object.
   const bool backed_rule = p_.cells.max_since_occupied_s > 0.0 && !cells.last_occupied_us.empty();
-  const auto max_since_us =
-      static_cast<std::int64_t>(std::llround(p_.cells.max_since_occupied_s / kUsToS));
+  const auto max_since_us = static_cast<std::int64_t>(
+      std::llround(window(p_.cells.max_since_occupied_s, scan_period_s) / kUsToS));
   const int reach = static_cast<int>(p_.cells.occupied_radius_m / geom.resolution_m + 1e-9);
   const auto recent = [&](int col, int row) {
     const std::int64_t last = cells.last_occupied_us[static_cast<std::size_t>(row) * geom.width +
@@ -89,8 +93,8 @@ void ObjectExtractor::gather(const GridGeometry& geom, const CellGrid& cells,
   };
   const bool doppler_rule = p_.tracking.doppler_proof_s > 0.0 && !cells.last_occupied_us.empty() &&
                             !cells.last_occupied_vr.empty();
-  const auto doppler_us =
-      static_cast<std::int64_t>(std::llround(p_.tracking.doppler_window_s / kUsToS));
+  const auto doppler_us = static_cast<std::int64_t>(
+      std::llround(window(p_.tracking.doppler_window_s, scan_period_s) / kUsToS));
   std::size_t i = 0;
   while (i < n) {
     const std::int32_t c = particles.cell[i];
@@ -296,14 +300,14 @@ const std::vector<ObjectState>& ObjectExtractor::finish(const ExtractionInput& i
       cand_details_.push_back(det);
     }
   }
-  associate(timestamp_us);
+  associate(timestamp_us, in.scan_period_s);
   return objects_;
 }
 
-void ObjectExtractor::associate(std::int64_t timestamp_us) {
+void ObjectExtractor::associate(std::int64_t timestamp_us, double scan_period_s) {
   // Tracks not seen for longer than max_coast_s are gone (their ids are not reused).
-  const auto max_coast_us =
-      static_cast<std::int64_t>(std::llround(p_.tracking.max_coast_s / kUsToS));
+  const auto max_coast_us = static_cast<std::int64_t>(
+      std::llround(window(p_.tracking.max_coast_s, scan_period_s) / kUsToS));
   tracks_.erase(
       std::remove_if(tracks_.begin(), tracks_.end(),
                      [&](const Track& t) { return timestamp_us - t.last_us > max_coast_us; }),
@@ -371,7 +375,7 @@ void ObjectExtractor::associate(std::int64_t timestamp_us) {
     tr->last_us = timestamp_us;
     if (cand_details_[c].doppler) tr->doppler_s += frame_s;
     // Motion proof over the window: the centre must have moved.
-    const double win_s = p_.tracking.motion_window_s;
+    const double win_s = window(p_.tracking.motion_window_s, scan_period_s);
     bool report = true;
     if (win_s > 0.0) {
       const auto win_us = static_cast<std::int64_t>(std::llround(win_s / kUsToS));

@@ -127,6 +127,7 @@ ObjectParams ObjectParams::fromYaml(const YAML::Node& root, const config::Source
     s.get("doppler_proof_s", p.tracking.doppler_proof_s);
     s.get("doppler_min_speed_mps", p.tracking.doppler_min_speed_mps);
     s.get("doppler_window_s", p.tracking.doppler_window_s);
+    s.get("min_scan_periods", p.tracking.min_scan_periods);
     s.finish();
   }
   r.finish();
@@ -177,6 +178,8 @@ void ObjectParams::validate() const {
   nonNegative("tracking.doppler_window_s", tracking.doppler_window_s);
   if (tracking.doppler_window_s > 3600.0) fail("tracking.doppler_window_s", "must be <= 3600");
   nonNegative("tracking.motion_window_s", tracking.motion_window_s);
+  nonNegative("tracking.min_scan_periods", tracking.min_scan_periods);
+  if (tracking.min_scan_periods > 100.0) fail("tracking.min_scan_periods", "must be <= 100");
   nonNegative("tracking.motion_min_ratio", tracking.motion_min_ratio);
   nonNegative("tracking.motion_min_speed_mps", tracking.motion_min_speed_mps);
   nonNegative("tracking.extent_tau_s", tracking.extent_tau_s);

@@ -88,6 +88,9 @@ class DogmFilter {
   /// Particles (SoA, world frame), sorted by cell: particles().cellBegin(c) .. cellEnd(c).
   const ParticleSet& particles() const { return particles_; }
   std::size_t numParticles() const { return particles_.size(); }
+  /// The longest mean scan period (s) of the radars seen within time.max_gap_s, each measured since
+  /// its first scan after the last reset; 0 before any radar's second scan.
+  double longestScanPeriodS() const;
   std::int64_t lastTimestampUs() const { return last_t_us_; }
   bool initialized() const { return initialized_; }
   /// The measurement grid of the last scan (for inspection and tests).
@@ -104,6 +107,11 @@ class DogmFilter {
   /// `partners`, the mirror image of a mover across one of the surfaces it is behind)?
   bool isMirrorGhost(const SensorPose& pose, double xw, double yw, double rx, double ry,
                      double range, bool partners) const;
+  /// Whether a cell of these masses is dynamic for the births (particles.birth_decision).
+  bool birthDynamic(float u, float f, float s, float d) const {
+    return p_.particles.birth_decision == BirthDecision::kArgmax ? argmax4(u, f, s, d) == kD
+                                                                 : d > f && d > s;
+  }
   /// multipath.partner_radius_m: does the mirror image of (xw, yw) across the surface through the
   /// static cells around `cell` lie near a moving detection of the scan (mp_x_, mp_y_) or a
   /// dynamic cell, on the sensor's side of that surface?
@@ -168,6 +176,8 @@ class DogmFilter {
   std::vector<float> saved_state_;  ///< pre-prediction state of the cells with particles
   std::vector<std::uint8_t> touched_;
   std::vector<std::uint8_t> prev_argmax_dyn_;
+  double evidence_power_ =
+      1.0;  ///< state.evidence_reference_rate_hz / the scan's radar rate (>= 1)
   std::vector<float> prior_pd_;  ///< predicted P(dyn) of each measured cell before the update
   std::vector<std::int32_t> birth_cells_, birth_det_;  ///< global_budget: cells with new-born mass
   std::vector<float> birth_mass_;

@@ -26,6 +26,14 @@ enum class Mode { kRadarCentric, kHsbofRs };
 enum class IsmType { kRadarFov, kRayCast };
 
 /// Who gets particles and how they are resampled (III-B-4 against HSBOF [4]).
+/// Which cells are dynamic for the births of III-B-4 (and for "newly" dynamic).
+enum class BirthDecision {
+  kArgmax,     ///< dynamic is the most probable of the four states, unknown included
+  kPignistic,  ///< dynamic holds more mass than free and than static: the most probable state once
+               ///< the unknown mass is spread evenly over the three (pignistic transform)
+};
+const char* birthDecisionName(BirthDecision d);
+
 enum class ParticleScheme {
   kDynamicCells,  ///< birth_per_cell particles in each newly dynamic (arg-max) cell; per-cell
                   ///< resampling
@@ -66,6 +74,10 @@ struct StateParams {
   double vr_threshold_mps = 0.5;    ///< |v_r| above it means moving (Fig. 4)
   double vr_noise_floor_mps = 0.1;  ///< lower bound of the range-rate noise in P(v_r != 0)
   bool rcs_weighting = true;        ///< eqs. 10-12
+  /// A scan of a radar slower than this (measured rate f) counts as reference / f scans of the same
+  /// evidence: each measured cell's unknown mass U becomes U^(reference / f), the others grow in
+  /// proportion. Radars at this rate or faster are unchanged; 0 = off.
+  double evidence_reference_rate_hz = 12.0;
   double conflict_to_unknown =
       1.0;                     ///< grid update: share of conflict to unknown (1 Yager, 0 Dempster)
   double free_mass_max = 1.0;  ///< free evidence of one scan is at most this (radars miss targets)
@@ -114,6 +126,7 @@ struct DynabloxParams {
 struct ParticleParams {
   std::uint32_t max_particles = 200000;  ///< hard cap of the particle pool
   int birth_per_cell = 8;                ///< particles created per newly dynamic cell
+  BirthDecision birth_decision = BirthDecision::kArgmax;  ///< which cells count as dynamic
   double birth_max_distance_m = 0.5;     ///< only cells this close to their detection get births
   int max_per_cell = 32;                 ///< resampling keeps at most this many per cell
   double min_cell_dynamic = 0.05;        ///< cells with less P(dyn) lose their particles

@@ -52,6 +52,9 @@ struct ExtractionStats {
 struct ExtractionInput {
   GridGeometry geometry;
   std::int64_t timestamp_us = 0;
+  /// The longest mean scan period of the radars feeding the filter (DogmFilter::
+  /// longestScanPeriodS; 0: not known yet): tracking.min_scan_periods scales the windows by it.
+  double scan_period_s = 0.0;
   std::size_t dynamic_cells = 0;  ///< cells gathered
   // per gathered particle
   std::vector<cluster::Point2> points;  ///< world position (x_m, y_m)
@@ -74,9 +77,11 @@ class ObjectExtractor {
   /// returned reference stays valid until the next extract() or reset().
   const std::vector<ObjectState>& extract(const DogmFilter& filter, std::int64_t timestamp_us);
   /// Same from the parts (tests, or a grid that is not a DogmFilter). `particles` must be sorted
-  /// by cell (cellBegin/cellEnd valid) and sized for `geometry`.
+  /// by cell (cellBegin/cellEnd valid) and sized for `geometry`; `scan_period_s` as
+  /// ExtractionInput::scan_period_s (0: the windows as written).
   const std::vector<ObjectState>& extract(const GridGeometry& geometry, const CellGrid& cells,
-                                          const ParticleSet& particles, std::int64_t timestamp_us);
+                                          const ParticleSet& particles, std::int64_t timestamp_us,
+                                          double scan_period_s = 0.0);
 
   /// The two halves of extract(): gather() copies what extraction needs of the filter state
   /// into `out` (cheap; const, touches no track state, so it may run while another thread is in
@@ -85,7 +90,7 @@ class ObjectExtractor {
   /// sequence of inputs.
   void gather(const DogmFilter& filter, std::int64_t timestamp_us, ExtractionInput& out) const;
   void gather(const GridGeometry& geometry, const CellGrid& cells, const ParticleSet& particles,
-              std::int64_t timestamp_us, ExtractionInput& out) const;
+              std::int64_t timestamp_us, ExtractionInput& out, double scan_period_s = 0.0) const;
   const std::vector<ObjectState>& finish(const ExtractionInput& in);
 
   const std::vector<ObjectState>& objects() const { return objects_; }
@@ -117,7 +122,11 @@ class ObjectExtractor {
     std::vector<Sample> history;  ///< centres over the last motion window (oldest first)
     double doppler_s = 0.0;       ///< frame time during which its cluster had ObjectDetail::doppler
   };
-  void associate(std::int64_t timestamp_us);
+  void associate(std::int64_t timestamp_us, double scan_period_s);
+  /// A look-back window of w_s (0: rule off) widened to tracking.min_scan_periods scan periods.
+  double window(double w_s, double scan_period_s) const {
+    return w_s > 0.0 ? std::max(w_s, p_.tracking.min_scan_periods * scan_period_s) : 0.0;
+  }
 
   ObjectParams p_;
   cluster::HdbscanParams hp_;

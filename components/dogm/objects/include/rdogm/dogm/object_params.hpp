@@ -122,6 +122,10 @@ struct ObjectTrackingParams {
   double doppler_proof_s = 0.12;
   double doppler_min_speed_mps = 1.0;
   double doppler_window_s = 0.1;
+  /// Every look-back window (cells.max_since_occupied_s, doppler_window_s, motion_window_s,
+  /// max_coast_s) is at least this many scan periods of the slowest radar, as the filter measured
+  /// them: the previous scan of a 2 Hz radar stays inside the windows. 0 = the windows as written.
+  double min_scan_periods = 1.2;
 };
 
 struct ObjectParams {
