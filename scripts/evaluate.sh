@@ -346,7 +346,8 @@ def nuscenes_section():
         tg = [g for g in gts if g["track_id"] == top]
         if tg:
             near[m] = (icat.get(top, ""), sum(int(g["dynamic_cells_1m"]) for g in tg) / len(tg),
-                       sum(int(g["cells_1m"]) for g in tg) / len(tg), sum(int(g["particles_1m"]) for g in tg) / len(tg))
+                       sum(int(g["cells_1m"]) for g in tg) / len(tg), sum(int(g["particles_1m"]) for g in tg) / len(tg),
+                       sum(float(g["nearest_pred_m"]) < 4.0 for g in tg), len(tg))
         for r in gts:
             e = per_track.setdefault(r["track_id"], {"class": r["class"], "frames": 0})
             e["frames"] += 1 if m == M[0] else 0
@@ -358,23 +359,31 @@ def nuscenes_section():
         w(f"| {tid[:8]} | {icat.get(tid, e['class'])} | {e['frames']} | " +
           " | ".join(f"{e.get(m, 0)} ({100*e.get(m, 0)/e['frames']:.0f} %)" for m in M) + " |")
     if "radar_centric" in near:
-        c, dyn, cells, parts = near["radar_centric"]
+        c, dyn, cells, parts, within4, nframes = near["radar_centric"]
         w(f"\nWhat limits it (radar-centric): around the centre of the most seen object ({c}) the grid holds on "
-          f"average {dyn:.1f} dynamic of {cells:.0f} cells within 1 m and {parts:.1f} particles. One detection puts at "
-          "most f_d(0)·rcs' ≈ 0.4·rcs' occupied mass on a cell (eqs. 6, 12), so a cell hit once stays most likely "
-          "unknown and gets no particles (births need dynamic as the most probable state); at 13–20 Hz a moving "
-          "object's cells are hit several times before it leaves them, at 2 Hz a bus at 3–5 m/s has moved 1.5–2.5 m "
-          "before the same radar sees it again. The per-scan min–max RCS normalisation (eq. 11) weakens most real "
-          "points further: a scan's kept points span −4…20 dBsm (medians of the per-scan minimum and maximum), so the "
-          "bus's 0–10 dBsm points get rcs' ≈ 0.2–0.6.")
+          f"average {dyn:.1f} dynamic of {cells:.0f} cells within 1 m and {parts:.1f} particles. " +
+          ("The bus's radar points lie on its front face (scene-0916), about 5 m ahead of the centre of its 12 m "
+           "box, so an object on them is 2–4 m from that centre. " if "bus" in c else "") +
+          f"A prediction within 4 m of its centre in {within4} of its {nframes} frames (within the 2 m gate: the "
+          "count above). One detection puts at "
+          "most f_d(0)·rcs' ≈ 0.4·rcs' occupied mass on a cell (eqs. 6, 12); at 13–20 Hz a moving object's cells "
+          "are hit several times before it leaves them, at 2 Hz a bus at 5 m/s has moved 2.5 m before the same "
+          "radar sees it again, into cells the radars saw free just before. The slow-radar rule "
+          "(docs/algorithm.md 7: a 2 Hz scan counts as six scans of its evidence) is what makes the bus visible at "
+          "all. The per-scan min–max RCS normalisation (eq. 11) weakens most real points: a scan's kept points span "
+          "−4…20 dBsm (medians of the per-scan minimum and maximum), so the bus's 0–10 dBsm points get rcs' ≈ "
+          "0.2–0.6 and the pedestrians' −4…0 dBsm points ≈ 0–0.2. The walking pedestrians also move mostly across "
+          "the line of sight: the median |range rate| of their points is 0.05–0.55 m/s per track, at or below the "
+          "0.5 m/s moving threshold.")
     w("\nRendered frames: `OUT_DIR/nuscenes_radar_centric/frames/` (every 25th scan, 40 m around the ego).")
 if nus:
     nuscenes_section()
 if matrix:
-    w("\n## The scenario matrix (validation seeds, three sensor sets, two radar models)\n")
+    w("\n## The scenario matrix (validation seeds, four sensor sets, two radar models)\n")
     w("`scripts/matrix.sh`: every shipped `dogm_sim` scenario (config/sim/*.yaml) with the paper's five radars "
-      "(`paper`), RadarScenes' four radars at 13 Hz (`radarscenes`) and five ARS 408-like radars at 13 Hz with "
-      "nuScenes' mountings (`ars408`), both modes, the shipped configs; simulation and filter seeds are validation "
+      "(`paper`), RadarScenes' four radars at 13 Hz (`radarscenes`), five ARS 408-like radars at 13 Hz with "
+      "nuScenes' mountings (`ars408`) and the same five at nuScenes' 2 Hz key frames (`ars408_keyframes`, the "
+      "simulated counterpart of the real scene above), both modes, the shipped configs; simulation and filter seeds are validation "
       "seeds (parameters are chosen on seed 11). A column `SET@scattering` is the same set under the second radar "
       "model (`dogm_sim --radar-model scattering`: scattering centres over the outline and inside the body, "
       "Swerling I detection with aspect-dependent RCS, multipath ghosts mirrored at walls, clutter in clumps; "

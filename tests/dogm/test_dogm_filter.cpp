@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "rdogm/dogm/dogm_filter.hpp"
@@ -483,34 +484,38 @@ TEST(DogmFilter, PignisticBirthDecisionSeedsParticlesOnTheFirstScanOfAMovingTarg
 // state.evidence_reference_rate_hz: a scan of a radar measured slower than the reference (f) counts
 // as reference / f scans of its evidence: in every measured cell the unknown mass U becomes
 // U^(reference / f) and the free, static and dynamic masses keep their proportions. A radar at the
-// reference rate or faster is untouched (bit-identical grid), and so is a radar's first scan (rate
-// not yet measured).
+// reference rate or faster is untouched (bit-identical grid), and so are a radar's first two scans
+// (f is 1 / its shortest interval, taken from two intervals on).
 TEST(DogmFilter, ASlowRadarsScanCountsAsReferenceOverItsRateScansOfEvidence) {
   const SensorMount m = frontRadar();
   const EgoState e = ego(0, 0, 0);
-  const auto run = [&](double ref_hz, std::int64_t step_us, int scans, DogmFilter*& out) {
+  // A target receding at 5 m/s, scanned at the given times.
+  const auto run = [&](double ref_hz, const std::vector<std::int64_t>& times) {
     DogmParams p = DogmParams::defaults();
     p.state.evidence_reference_rate_hz = ref_hz;
-    out = new DogmFilter(p, 3);
-    for (int k = 0; k < scans; ++k) {
-      const double x = 15.0 + 5.0 * k * step_us * 1e-6;
+    auto f = std::make_unique<DogmFilter>(p, 3);
+    for (const std::int64_t t : times) {
+      const double x = 15.0 + 5.0 * t * 1e-6;
       const auto d = segment(e, m, x, -1.0, x, 1.0, 0.2, 5.0, 0.0);
-      EXPECT_EQ(out->update(scan(k * step_us, m, e, d)).status, UpdateStatus::kOk);
+      EXPECT_EQ(f->update(scan(t, m, e, d)).status, UpdateStatus::kOk);
     }
+    return f;
   };
-  DogmFilter *a = nullptr, *b = nullptr;
-  // 20 Hz: the reference 12 Hz changes nothing.
-  run(0.0, 50'000, 6, a);
-  run(12.0, 50'000, 6, b);
-  EXPECT_EQ(a->cells().p_dynamic, b->cells().p_dynamic);
-  EXPECT_EQ(a->cells().p_free, b->cells().p_free);
-  EXPECT_EQ(a->cells().p_unknown, b->cells().p_unknown);
-  EXPECT_EQ(a->numParticles(), b->numParticles());
-  delete a;
-  delete b;
-  // 2 Hz, second scan (rate measured 2 Hz): power 6 in every measured cell.
-  run(0.0, 500'000, 2, a);
-  run(12.0, 500'000, 2, b);
+  const auto same = [](const DogmFilter& a, const DogmFilter& b) {
+    return a.cells().p_dynamic == b.cells().p_dynamic && a.cells().p_free == b.cells().p_free &&
+           a.cells().p_unknown == b.cells().p_unknown && a.numParticles() == b.numParticles();
+  };
+  // 20 Hz: the reference 12 Hz changes nothing; nor with its second scan dropped (a first
+  // interval of 0.1 s): still a 20 Hz radar.
+  const std::vector<std::int64_t> at20{0, 50'000, 100'000, 150'000, 200'000, 250'000};
+  EXPECT_TRUE(same(*run(0.0, at20), *run(12.0, at20)));
+  const std::vector<std::int64_t> dropped{0, 100'000, 150'000, 200'000, 250'000};
+  EXPECT_TRUE(same(*run(0.0, dropped), *run(12.0, dropped)));
+  // 2 Hz: the second scan is untouched (the rate is taken from two intervals on) ...
+  EXPECT_TRUE(same(*run(0.0, {0, 500'000}), *run(12.0, {0, 500'000})));
+  // ... the third counts sixfold, in every measured cell.
+  const auto a = run(0.0, {0, 500'000, 1'000'000});
+  const auto b = run(12.0, {0, 500'000, 1'000'000});
   const MeasurementGrid& ma = a->lastMeasurement();
   const MeasurementGrid& mb = b->lastMeasurement();
   ASSERT_EQ(ma.size(), mb.size());
@@ -532,8 +537,6 @@ TEST(DogmFilter, ASlowRadarsScanCountsAsReferenceOverItsRateScansOfEvidence) {
   }
   EXPECT_GT(occupied, 5u);
   EXPECT_EQ(invariantViolation(*b), "");
-  delete a;
-  delete b;
 }
 
 // HSBOF-RS (particles: global_budget): the set is global_budget particles after every update;

@@ -217,6 +217,8 @@ double DogmFilter::noteScan(int id, std::int64_t t_us) {
     return 0.0;
   }
   if (t_us > it->last_us) {  // a repeated time stamp is no new scan of this radar
+    const std::int64_t dt_us = t_us - it->last_us;
+    if (it->min_dt_us == 0 || dt_us < it->min_dt_us) it->min_dt_us = dt_us;
     it->last_us = t_us;
     ++it->scans;
   }
@@ -224,6 +226,14 @@ double DogmFilter::noteScan(int id, std::int64_t t_us) {
   const double span_s =
       (static_cast<double>(it->last_us) - static_cast<double>(it->first_us)) * 1e-6;
   return static_cast<double>(it->scans - 1) / span_s;
+}
+
+double DogmFilter::nominalRate(int id) const {
+  for (const SensorClock& k : clocks_) {
+    // Two intervals at least: one dropped scan among the first two does not set the rate.
+    if (k.id == id) return k.scans >= 3 ? 1e6 / static_cast<double>(k.min_dt_us) : 0.0;
+  }
+  return 0.0;
 }
 
 double DogmFilter::longestScanPeriodS() const {
@@ -1019,8 +1029,10 @@ UpdateResult DogmFilter::update(const RadarScanData& scan) {
   // 2) cell states (eqs. 5-12), 3) measurement grid correction (eq. 14), Bayesian update, false
   // static detection: one pass over the measured cells
   converted_.clear();
+  // The radar's rate from its shortest scan interval: a dropped scan does not make it a slow radar.
   const double ref_hz = p_.state.evidence_reference_rate_hz;
-  evidence_power_ = r.scan_rate_hz > 0.0 && r.scan_rate_hz < ref_hz ? ref_hz / r.scan_rate_hz : 1.0;
+  const double rate_hz = ref_hz > 0.0 ? nominalRate(scan.sensor.id) : 0.0;
+  evidence_power_ = rate_hz > 0.0 && rate_hz < ref_hz ? ref_hz / rate_hz : 1.0;
   stateStep(pose, t, scan.sensor.range_rate_std_mps, r);
   for (const std::int32_t c : converted_) converted_flag_[c] = 1;
   r.time.state_ms = msSince(t_step);

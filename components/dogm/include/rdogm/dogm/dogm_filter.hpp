@@ -160,11 +160,15 @@ class DogmFilter {
     int id = 0;
     std::int64_t first_us = 0, last_us = 0;
     std::uint32_t scans = 0;
+    std::int64_t min_dt_us = 0;  ///< shortest interval between two of its scans (0: fewer than 2)
   };
   std::vector<SensorClock> clocks_;
   /// Notes a scan of radar `id` at t_us; returns its mean scan rate (0 before its second scan, and
   /// after it was silent for longer than time.max_gap_s).
   double noteScan(int id, std::int64_t t_us);
+  /// 1 / the shortest interval between two scans of radar `id` since its clock started: its rate
+  /// with dropped scans not counted (0 before its third scan).
+  double nominalRate(int id) const;
   OccupancyPrediction prediction_;
   /// compute.threads 2: the thread that runs predict() during the ISM.
   class PredictWorker;
