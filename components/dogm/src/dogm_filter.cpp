@@ -895,6 +895,8 @@ void DogmFilter::stateStep(const SensorPose& pose, std::int64_t t_us, double vr_
           meas_.m_f[k] *= g;
           meas_.m_s[k] *= g;
           meas_.m_d[k] *= g;
+          // As every measured vector: the four sum to 1 (U may round to -1e-7; the grid update
+          // floors and renormalises every state).
           meas_.m_u[k] = 1.0f - meas_.m_f[k] - meas_.m_s[k] - meas_.m_d[k];
         }
       }

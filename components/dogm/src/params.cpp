@@ -17,9 +17,6 @@ const char* ismName(IsmType t) { return t == IsmType::kRadarFov ? "radar_fov" : 
 const char* objectsCadenceName(ObjectsCadence c) {
   return c == ObjectsCadence::kWithGrid ? "with_grid" : "every_scan";
 }
-const char* birthDecisionName(BirthDecision d) {
-  return d == BirthDecision::kArgmax ? "argmax" : "pignistic";
-}
 const char* particleSchemeName(ParticleScheme s) {
   return s == ParticleScheme::kDynamicCells ? "dynamic_cells" : "global_budget";
 }

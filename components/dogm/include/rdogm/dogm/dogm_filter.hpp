@@ -180,8 +180,8 @@ class DogmFilter {
   std::vector<float> saved_state_;  ///< pre-prediction state of the cells with particles
   std::vector<std::uint8_t> touched_;
   std::vector<std::uint8_t> prev_argmax_dyn_;
-  double evidence_power_ =
-      1.0;  ///< state.evidence_reference_rate_hz / the scan's radar rate (>= 1)
+  /// state.evidence_reference_rate_hz / the scan's radar rate, at least 1 (stateStep).
+  double evidence_power_ = 1.0;
   std::vector<float> prior_pd_;  ///< predicted P(dyn) of each measured cell before the update
   std::vector<std::int32_t> birth_cells_, birth_det_;  ///< global_budget: cells with new-born mass
   std::vector<float> birth_mass_;

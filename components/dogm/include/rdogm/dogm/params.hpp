@@ -25,15 +25,14 @@ enum class Mode { kRadarCentric, kHsbofRs };
 /// Inverse sensor model used to determine the measurement cells (III-B-1).
 enum class IsmType { kRadarFov, kRayCast };
 
-/// Who gets particles and how they are resampled (III-B-4 against HSBOF [4]).
 /// Which cells are dynamic for the births of III-B-4 (and for "newly" dynamic).
 enum class BirthDecision {
   kArgmax,     ///< dynamic is the most probable of the four states, unknown included
   kPignistic,  ///< dynamic holds more mass than free and than static: the most probable state once
                ///< the unknown mass is spread evenly over the three (pignistic transform)
 };
-const char* birthDecisionName(BirthDecision d);
 
+/// Who gets particles and how they are resampled (III-B-4 against HSBOF [4]).
 enum class ParticleScheme {
   kDynamicCells,  ///< birth_per_cell particles in each newly dynamic (arg-max) cell; per-cell
                   ///< resampling
