@@ -48,6 +48,16 @@ const Floor kFloors[] = {
     {"drive_by", "radar_centric", 0.55, 0.20},             // 0.72 / 0.65, 0.31 / 0.37
     {"ego_turning", "radar_centric", 0.50, 0.45},          // 0.60 / 0.63, 0.59 / 0.57
     {"stop_and_go", "radar_centric", 0.70, 0.85},          // 0.85 / 0.81, 0.98 / 0.97
+    // The ARS 408 set at nuScenes' 2 Hz key frames (docs/algorithm.md 7 and docs/objects.md 6, slow
+    // radars; without those two rules the crossing car gives 0.24 / 0.59, the cyclist nothing)
+    {"bus_crossing", "radar_centric", 0.40, 0.30, 1.0,
+     "ars408_keyframes"},  // 0.55 / 0.56, 0.51 / 0.40
+    {"crossing_vehicle", "radar_centric", 0.55, 0.55, 1.0,
+     "ars408_keyframes"},  // 0.65 / 0.68, 0.73 / 0.72
+    {"cyclist_diagonal", "radar_centric", 0.25, 0.80, 1.0,
+     "ars408_keyframes"},  // 0.39 / 1.00, 0.65 / 0.90
+    {"stop_and_go", "radar_centric", 0.25, 0.70, 1.0,
+     "ars408_keyframes"},  // 0.37 / 0.83, 0.42 / 0.90
     // HSBOF-RS (docs/algorithm.md, section HSBOF-RS): the paper's 61 % / 12 % and 3.2 % / 1 %
     {"crossing_vehicle", "hsbof_rs", 0.25, 0.10, 0.80},     // HSBOF
     {"crossing_pedestrian", "hsbof_rs", 0.05, 0.03, 0.30},  // HSBOF
