@@ -677,7 +677,7 @@ void DogmFilter::birthParticles(const SensorPose& pose, std::int64_t t_us, doubl
       continue;
     }
     const std::uint32_t existing = particles_.cellCount(c);
-    if (prev_argmax_dyn_[k] && existing > 0) continue;  // not newly dynamic
+    if (prev_dynamic_[k] && existing > 0) continue;  // not newly dynamic
     if (particles_.size() + nb > pp.max_particles) {
       r.births_refused += nb;
       continue;
@@ -857,7 +857,7 @@ void DogmFilter::stateStep(const SensorPose& pose, std::int64_t t_us, double vr_
   block::Scratch& s = *block_;
   std::size_t held = 0, corrected = 0, converted = 0;
   const std::size_t n = meas_.size();
-  prev_argmax_dyn_.resize(n);
+  prev_dynamic_.resize(n);
   prior_pd_.resize(n);
   for (std::size_t k0 = 0; k0 < n; k0 += block::kSize) {
     const int nb = static_cast<int>(std::min<std::size_t>(block::kSize, n - k0));
@@ -881,7 +881,7 @@ void DogmFilter::stateStep(const SensorPose& pose, std::int64_t t_us, double vr_
         meas_.cls[k] = MeasClass::kUnknown;
         ++held;
       }
-      prev_argmax_dyn_[k] = birthDynamic(s.pu[i], s.pf[i], s.ps[i], s.pd[i]) ? 1 : 0;
+      prev_dynamic_[k] = birthDynamic(s.pu[i], s.pf[i], s.ps[i], s.pd[i]) ? 1 : 0;
       prior_pd_[k] = s.pd[i];
       if (correct &&
           kernel::correctCell(p_.correction, meas_, k, particles_, &dets_, pose.x_m, pose.y_m)) {

@@ -89,7 +89,8 @@ class DogmFilter {
   const ParticleSet& particles() const { return particles_; }
   std::size_t numParticles() const { return particles_.size(); }
   /// The longest mean scan period (s) of the radars seen within time.max_gap_s, each measured since
-  /// its first scan after the last reset; 0 before any radar's second scan.
+  /// its first scan after the last reset; 0 before any radar's second scan. The mean, not the
+  /// shortest interval of nominalRate(): dropped scans lengthen the gaps the object windows span.
   double longestScanPeriodS() const;
   std::int64_t lastTimestampUs() const { return last_t_us_; }
   bool initialized() const { return initialized_; }
@@ -179,7 +180,7 @@ class DogmFilter {
   std::vector<std::int32_t> prev_particle_cells_;
   std::vector<float> saved_state_;  ///< pre-prediction state of the cells with particles
   std::vector<std::uint8_t> touched_;
-  std::vector<std::uint8_t> prev_argmax_dyn_;
+  std::vector<std::uint8_t> prev_dynamic_;  ///< per measured cell: birthDynamic() before the update
   /// state.evidence_reference_rate_hz / the scan's radar rate, at least 1 (stateStep).
   double evidence_power_ = 1.0;
   std::vector<float> prior_pd_;  ///< predicted P(dyn) of each measured cell before the update
