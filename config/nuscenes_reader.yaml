@@ -36,5 +36,9 @@ velocity_window_s: 0.2
 box_margin_m: 0.3
 # A cycle.with_rider box counts as moving above this speed (from its neighbouring annotations).
 cycle_moving_speed_mps: 0.5
+# A vehicle.moving / pedestrian.moving box whose centre moves slower than this to its neighbouring
+# annotations counts as standing, i.e. static (m/s; 0: the attribute alone). nuScenes annotators
+# flip moving / stopped on a vehicle that stands (scene-0916's bus at its stop, 0.04 m/s).
+standing_speed_mps: 0.5
 # A scan farther than this from the nearest ego pose is skipped and counted (s).
 max_pose_gap_s: 0.1

@@ -247,6 +247,50 @@ TEST(NuScenesScene, MovingBoxesAreInterpolatedBetweenAnnotations) {
   EXPECT_TRUE(scene.movingBoxesAt(kSample0Us - 100000).empty());
 }
 
+TEST(NuScenesScene, ABoxLabelledMovingThatStandsIsStatic) {
+  // The parked car labelled vehicle.moving (as nuScenes annotators label a vehicle standing in
+  // traffic): its centre does not move, so it is static by default, and moving with the attribute
+  // alone (standing_speed_mps 0).
+  WrittenRoot w(false);
+  for (auto& a : w.mini.tables["sample_annotation"]) {
+    if (a["instance_token"] == kParkedToken) a["attribute_tokens"] = {"attr_moving"};
+  }
+  w.write();
+  const auto parkedLabels = [](ds::NuScenesScene& scene) {
+    std::size_t n = 0;
+    for (const rs::ScanRecord& rec : readAll(scene)) {
+      for (const auto& l : rec.labels) n += l.track_id == kParkedToken ? 1 : 0;
+    }
+    return n;
+  };
+
+  ds::NuScenesScene scene = ds::NuScenesScene::open(w.str(), kSceneName);
+  const std::vector<ds::NuScenesBox> boxes = scene.movingBoxesAt(kSample0Us + 250000);
+  ASSERT_EQ(boxes.size(), 1u);
+  EXPECT_EQ(boxes[0].instance, kMovingToken);
+  EXPECT_EQ(parkedLabels(scene), 0u);
+  EXPECT_EQ(scene.stats().standing_annotations, 3u);
+  EXPECT_EQ(scene.stats().labelled_points, 3u * 2u);
+
+  ds::NuScenesOptions attribute_alone;
+  attribute_alone.standing_speed_mps = 0.0;
+  ds::NuScenesScene by_attribute = ds::NuScenesScene::open(w.str(), kSceneName, attribute_alone);
+  EXPECT_EQ(by_attribute.movingBoxesAt(kSample0Us + 250000).size(), 2u);
+  // Its point in the RADAR_BACK_LEFT scans 50 ms after the first two samples (the third is after
+  // the last annotation).
+  EXPECT_EQ(parkedLabels(by_attribute), 2u);
+  EXPECT_EQ(by_attribute.stats().standing_annotations, 0u);
+
+  // The threshold is a speed: above the moving car's 8 m/s, it stands too.
+  ds::NuScenesOptions fast;
+  fast.standing_speed_mps = kCarSpeed + 0.5;
+  const ds::NuScenesScene none = ds::NuScenesScene::open(w.str(), kSceneName, fast);
+  EXPECT_TRUE(none.movingBoxesAt(kSample0Us + 250000).empty());
+  fast.standing_speed_mps = kCarSpeed - 0.5;
+  const ds::NuScenesScene car = ds::NuScenesScene::open(w.str(), kSceneName, fast);
+  EXPECT_EQ(car.movingBoxesAt(kSample0Us + 250000).size(), 1u);
+}
+
 TEST(NuScenesScene, SweepsAreDeliveredWithTheKeyFramesInTimeOrder) {
   WrittenRoot w(true);
   w.write();
@@ -540,6 +584,7 @@ TEST(NuScenesScene0916, ReadsTheSharedScene) {
   constexpr const char* kBus = "8a26f7d33ff04b1a8c8679f8c4a7da91";  // vehicle.bus.rigid, moving
   std::int64_t previous = 0;
   std::uint64_t detections = 0, labelled = 0, bus = 0;
+  std::int64_t last_bus_us = 0;
   double max_speed = 0.0;
   rs::ScanRecord rec;
   while (scene.next(rec)) {
@@ -553,6 +598,7 @@ TEST(NuScenesScene0916, ReadsTheSharedScene) {
       ++labelled;
       if (l.track_id == kBus) {
         ++bus;
+        last_bus_us = rec.scan.timestamp_us;
         EXPECT_EQ(l.label_id, 3);
       }
     }
@@ -566,6 +612,12 @@ TEST(NuScenesScene0916, ReadsTheSharedScene) {
   EXPECT_EQ(st.labelled_points, labelled);
   EXPECT_GE(labelled, 100u);
   EXPECT_GT(bus, 0u);
+  // The bus is annotated vehicle.moving to the end, but its box stands (0.04 m/s) from the
+  // annotation at 1538984245447 ms on: its points from then on are static (standing_speed_mps).
+  std::cout << "[ nuScenes ] bus points " << bus << ", the last at " << last_bus_us << " us\n";
+  EXPECT_LT(last_bus_us, 1538984245447000);
+  EXPECT_GT(last_bus_us, 1538984244000000);
+  EXPECT_GT(st.standing_annotations, 0u);
   EXPECT_LE(max_speed, 8.0);
   EXPECT_GT(max_speed, 1.0);
   for (const rs::OdometrySample& o : scene.odometry()) EXPECT_LE(std::abs(o.vx_mps), 8.0);

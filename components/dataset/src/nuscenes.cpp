@@ -109,7 +109,7 @@ bool startsWith(const std::string& s, const std::string& prefix) {
 struct Annotation {
   std::int64_t timestamp_us = 0;
   double x = 0, y = 0, z = 0, w = 0, l = 0, h = 0, yaw = 0;
-  bool moving = false;  ///< by attribute (cycle.with_rider: by speed, decided after loading)
+  bool moving = false;  ///< by attribute and speed, decided after loading
   bool with_rider = false;
 };
 
@@ -205,9 +205,12 @@ NuScenesOptions NuScenesOptions::fromYaml(const YAML::Node& root, const config::
     r.get("velocity_window_s", o.velocity_window_s);
     r.get("box_margin_m", o.box_margin_m);
     r.get("cycle_moving_speed_mps", o.cycle_moving_speed_mps);
+    r.get("standing_speed_mps", o.standing_speed_mps);
     r.get("max_pose_gap_s", o.max_pose_gap_s);
     if (!(o.velocity_window_s > 0.0)) r.fail("velocity_window_s", "must be > 0");
     if (o.box_margin_m < 0.0) r.fail("box_margin_m", "must be >= 0");
+    if (!(o.cycle_moving_speed_mps >= 0.0)) r.fail("cycle_moving_speed_mps", "must be >= 0");
+    if (!(o.standing_speed_mps >= 0.0)) r.fail("standing_speed_mps", "must be >= 0");
     if (!(o.max_pose_gap_s > 0.0)) r.fail("max_pose_gap_s", "must be > 0");
     if (o.filter.dyn_prop_min > o.filter.dyn_prop_max) {
       r.fail("point_filter.dyn_prop_min", "must be <= dyn_prop_max");
@@ -222,8 +225,9 @@ std::string NuScenesStats::summary() const {
   s.setf(std::ios::fixed);
   s.precision(3);
   s << "scans " << scans << ", detections " << detections << ", labelled (in a moving box) "
-    << labelled_points << ", skipped scans: empty " << empty_scans << ", no pose "
-    << pose_not_covered << ", time backwards " << time_backwards
+    << labelled_points << ", moving-labelled annotations standing " << standing_annotations
+    << ", skipped scans: empty " << empty_scans << ", no pose " << pose_not_covered
+    << ", time backwards " << time_backwards
     << "; vr_comp (file) vs own compensation from odometry: median " << comp_diff_median_mps
     << " m/s, p95 " << comp_diff_p95_mps << " m/s; pcd: " << pcd.summary();
   return s.str();
@@ -478,14 +482,22 @@ NuScenesScene NuScenesScene::open(const std::string& root, const std::string& sc
     std::sort(an.begin(), an.end(), [](const Annotation& a, const Annotation& b) {
       return a.timestamp_us < b.timestamp_us;
     });
-    // A cycle with a rider moves when its centre does (speed to the neighbouring annotations).
-    for (std::size_t k = 0; k < an.size(); ++k) {
-      if (!an[k].with_rider || an[k].moving || an.size() < 2) continue;
+    // Speed of each annotation's centre to its neighbouring annotations. A cycle with a rider
+    // moves when its centre does; a box labelled moving whose centre stands is static.
+    std::vector<double> speed(an.size(), 0.0);
+    for (std::size_t k = 0; k < an.size() && an.size() >= 2; ++k) {
       const std::size_t a = k == 0 ? 0 : k - 1, b = k + 1 < an.size() ? k + 1 : k;
       const double dt = secondsBetween(an[a].timestamp_us, an[b].timestamp_us);
-      if (dt > 0.0 &&
-          std::hypot(an[b].x - an[a].x, an[b].y - an[a].y) / dt > options.cycle_moving_speed_mps) {
-        an[k].moving = true;
+      if (dt > 0.0) speed[k] = std::hypot(an[b].x - an[a].x, an[b].y - an[a].y) / dt;
+    }
+    for (std::size_t k = 0; k < an.size(); ++k) {
+      if (an[k].moving) {
+        if (an.size() >= 2 && speed[k] < options.standing_speed_mps) {
+          an[k].moving = false;
+          ++impl->stats.standing_annotations;
+        }
+      } else if (an[k].with_rider && an.size() >= 2) {
+        an[k].moving = speed[k] > options.cycle_moving_speed_mps;
       }
     }
   }

@@ -42,6 +42,9 @@ struct NuScenesOptions {
   double box_margin_m = 0.3;
   /// A cycle.with_rider box counts as moving above this speed (from its annotation sequence).
   double cycle_moving_speed_mps = 0.5;
+  /// A vehicle.moving / pedestrian.moving box whose centre moves slower than this to its
+  /// neighbouring annotations stands: it counts as static (m/s; 0: the attribute alone).
+  double standing_speed_mps = 0.5;
   /// A scan whose timestamp is farther than this from the nearest ego pose is skipped (s).
   double max_pose_gap_s = 0.1;
 
@@ -60,6 +63,8 @@ struct NuScenesStats {
   std::uint64_t pose_not_covered = 0;  ///< scans without an ego pose within max_pose_gap_s
   std::uint64_t time_backwards = 0;    ///< scans not later than the previous one (skipped)
   std::uint64_t labelled_points = 0;   ///< points inside a moving box (carry its instance)
+  /// Annotations labelled moving whose box stands (slower than standing_speed_mps): static.
+  std::uint64_t standing_annotations = 0;
   RadarPcdStats pcd;                   ///< the point-cloud parser's counters, summed
   /// |file's compensated radial speed − own compensation from odometry| over delivered points.
   double comp_diff_median_mps = 0.0;
