@@ -70,6 +70,16 @@ if [[ -d "$nus" ]]; then
     "$bin/dogm_eval" --dataset "$nus" --scene "$nus_scene" --mode "$m" --seed "$seed" \
       --out "$out/nuscenes_$m" --quiet --details --render --render-every 25 --render-crop 40
   done
+  # The same with the moving attribute alone as ground truth (standing_speed_mps 0: a box labelled
+  # moving counts even where it stands).
+  nus_cfg="${RDOGM_CONFIG_DIR:-$here/config}/nuscenes_reader.yaml"
+  if [[ -z "${ASSEMBLE_ONLY:-}" ]]; then
+    sed 's/^standing_speed_mps:.*/standing_speed_mps: 0/' "$nus_cfg" >"$out/nuscenes_reader_attribute.yaml"
+    echo "evaluate.sh: nuScenes $nus_scene / radar_centric, moving attribute alone" >&2
+    "$bin/dogm_eval" --dataset "$nus" --scene "$nus_scene" --mode radar_centric --seed "$seed" \
+      --nuscenes-config "$out/nuscenes_reader_attribute.yaml" --out "$out/nuscenes_radar_centric_attribute" \
+      --quiet --details
+  fi
 else
   echo "evaluate.sh: $nus not found: the nuScenes section is left out" >&2
   nus=""
@@ -101,9 +111,11 @@ if [[ -n "$mseeds" ]]; then
 fi
 rev="$(git -C "$here" rev-parse --short HEAD 2>/dev/null || echo unknown)"
 dirty="$(git -C "$here" status --porcelain -- components/dogm config 2>/dev/null | head -c1 | wc -c)"
-python3 - "$out" "$doc" "$rev" "$dirty" "$seed" "$seeds" "$nus" "$nus_scene" "$here" "$matrix" "$mseeds" <<'PY'
+standing="$(sed -n 's/^standing_speed_mps: *\([0-9.]*\).*/\1/p' "${RDOGM_CONFIG_DIR:-$here/config}/nuscenes_reader.yaml")"
+python3 - "$out" "$doc" "$rev" "$dirty" "$seed" "$seeds" "$nus" "$nus_scene" "$here" "$matrix" "$mseeds" "${standing:-0}" <<'PY'
 import json, sys, os, datetime, math
-out, doc, rev, dirty, seed, seeds, nus, nus_scene, here, matrix, mseeds = sys.argv[1:12]
+out, doc, rev, dirty, seed, seeds, nus, nus_scene, here, matrix, mseeds, standing = sys.argv[1:13]
+standing = float(standing)
 mseeds = mseeds.split()
 seeds = seeds.split()
 S = ["crossing_vehicle", "crossing_pedestrian", "urban"]
@@ -302,6 +314,9 @@ def nuscenes_section():
             (stime[a["sample_token"]], a["translation"][0], a["translation"][1], a["size"][0], a["size"][1], yaw,
              {att[t] for t in a["attribute_tokens"]}))
     for v in boxes.values(): v.sort(key=lambda b: b[0])
+    def speed(v, k):  # centre speed to the neighbouring annotations (the reader's rule)
+        a, b = v[max(k - 1, 0)], v[min(k + 1, len(v) - 1)]
+        return math.hypot(b[1] - a[1], b[2] - a[2]) / ((b[0] - a[0]) * 1e-6) if b[0] > a[0] else 0.0
     def box_at(v, t):  # nearest annotation in time (parked boxes do not move; moving ones: 0.25 s at most)
         return min(v, key=lambda b: abs(b[0] - t))
     def inside(b, x, y, margin):
@@ -309,14 +324,21 @@ def nuscenes_section():
         return abs(c * dx + s_ * dy) <= b[4] / 2 + margin and abs(-s_ * dx + c * dy) <= b[3] / 2 + margin
     parked = {i: v for i, v in boxes.items() if icat[i].startswith("vehicle.") and
               any(a in ("vehicle.parked", "cycle.without_rider") for b in v for a in b[6])}
-    moving = {i: v for i, v in boxes.items() if any(a in ("vehicle.moving", "pedestrian.moving", "cycle.with_rider")
-                                                    for b in v for a in b[6])}
+    def moving_boxes(min_speed):  # instance -> its annotations that move (by attribute and speed)
+        mv = {}
+        for i, v in boxes.items():
+            keep = [b for k, b in enumerate(v) if any(a in ("vehicle.moving", "pedestrian.moving", "cycle.with_rider")
+                                                      for a in b[6]) and (len(v) < 2 or speed(v, k) >= min_speed)]
+            if keep: mv[i] = keep
+        return mv
     w(f"\n## Real radar: nuScenes {nus_scene} (one 20 s scene, key frames only)\n")
     w(f"`dogm_eval --dataset {os.path.relpath(nus, here)} --scene {nus_scene}` "
       "with the shipped config: five Continental ARS 408-21 radars, each at about 2 Hz (the sweeps are not in the "
       "shared copy), 205 scans, the devkit's point filter. Ground truth: the moving boxes through their radar "
-      "points (docs/nuscenes_io.md), counted in a frame when the object has points in the 0.5 s window and is "
-      "inside the grid; 2 m gate. This is one real scene at 2 Hz, not a replication of the paper's tables. "
+      "points (docs/nuscenes_io.md), centred on the mean of the object's points in the 0.5 s window, counted in a "
+      "frame when the object has points in that window and is inside the grid; a box labelled moving whose centre "
+      f"moves slower than {standing:g} m/s stands and is static (`standing_speed_mps`; the last row takes the "
+      "attribute alone, as nuScenes labels it); 2 m gate. This is one real scene at 2 Hz, not a replication of the paper's tables. "
       "Columns beyond Table I: the share of predictions within 2 m of a counted object among those not lying on "
       "a moving object without points in the window (its box grown by 1 m), and the share of frames with a "
       "prediction on a parked vehicle (its box grown by 0.5 m).\n")
@@ -324,8 +346,13 @@ def nuscenes_section():
     w("|---|---|---|---|---|---|---|---|---|")
     per_track = {}
     near = {}  # mode -> mean dynamic cells / particles within 1 m of the most seen track's centre
-    for m in M:
-        d = os.path.join(out, f"nuscenes_{m}")
+    runs = [(m, f"nuscenes_{m}", label[m], standing) for m in M]
+    if standing > 0 and os.path.isfile(os.path.join(out, "nuscenes_radar_centric_attribute", "metrics.json")):
+        runs.append(("", "nuscenes_radar_centric_attribute",
+                     label["radar_centric"] + ", ground truth by the moving attribute alone", 0.0))
+    for m, run_dir, run_label, min_speed in runs:
+        d = os.path.join(out, run_dir)
+        moving = moving_boxes(min_speed)
         met_n = json.load(open(os.path.join(d, "metrics.json")))
         t = met_n["table1"]
         preds = list(csv.DictReader(open(os.path.join(d, "objects.csv"))))
@@ -335,19 +362,31 @@ def nuscenes_section():
         near_gt = lambda p: any(math.hypot(float(p["x_seq"]) - x, float(p["y_seq"]) - y) < 2.0
                                 for x, y in gt_at.get(p["timestamp_us"], []))
         matched = sum(1 for p in preds if near_gt(p))
-        on_moving = sum(1 for p in preds if not near_gt(p) and any(
-            inside(box_at(v, int(p["timestamp_us"])), float(p["x_seq"]), float(p["y_seq"]), 1.0) for v in moving.values()))
+        def lies_on_moving(p):  # a moving annotation within 0.3 s (annotations are 0.5 s apart)
+            t_us = int(p["timestamp_us"])
+            for v in moving.values():
+                b = box_at(v, t_us)
+                if abs(b[0] - t_us) <= 300000 and inside(b, float(p["x_seq"]), float(p["y_seq"]), 1.0): return True
+            return False
+        on_moving = sum(1 for p in preds if not near_gt(p) and lies_on_moving(p))
         prec2 = matched / (len(preds) - on_moving) if len(preds) > on_moving else 0.0
         frames_parked = len({p["timestamp_us"] for p in preds if any(
             inside(box_at(v, int(p["timestamp_us"])), float(p["x_seq"]), float(p["y_seq"]), 0.5) for v in parked.values())})
-        w(f"| {label[m]} | {met_n['frames']} | {100*t['recall']:.1f} | {100*t['precision']:.1f} | {100*prec2:.1f} | "
+        w(f"| {run_label} | {met_n['frames']} | {100*t['recall']:.1f} | {100*t['precision']:.1f} | {100*prec2:.1f} | "
           f"{100*frames_parked/met_n['frames']:.1f} | {t['dx_m']:.2f} | {t['dv_mps']:.2f} | {t['mean_particles']:.0f} |")
+        if m not in M: continue
         top = max({g["track_id"] for g in gts}, key=lambda k: sum(g["track_id"] == k for g in gts)) if gts else ""
         tg = [g for g in gts if g["track_id"] == top]
         if tg:
+            pred_at = {}
+            for p in preds: pred_at.setdefault(p["timestamp_us"], []).append((float(p["x_seq"]), float(p["y_seq"])))
+            around = [sum(math.hypot(x - float(g["x"]), y - float(g["y"])) < 8.0 for x, y in pred_at.get(g["timestamp_us"], []))
+                      for g in tg]
+            seen = [a for a in around if a > 0]
             near[m] = (icat.get(top, ""), sum(int(g["dynamic_cells_1m"]) for g in tg) / len(tg),
                        sum(int(g["cells_1m"]) for g in tg) / len(tg), sum(int(g["particles_1m"]) for g in tg) / len(tg),
-                       sum(float(g["nearest_pred_m"]) < 4.0 for g in tg), len(tg))
+                       sum(float(g["nearest_pred_m"]) < 4.0 for g in tg), len(tg),
+                       len(around) - len(seen), sum(seen) / len(seen) if seen else 0.0)
         for r in gts:
             e = per_track.setdefault(r["track_id"], {"class": r["class"], "frames": 0})
             e["frames"] += 1 if m == M[0] else 0
@@ -359,13 +398,17 @@ def nuscenes_section():
         w(f"| {tid[:8]} | {icat.get(tid, e['class'])} | {e['frames']} | " +
           " | ".join(f"{e.get(m, 0)} ({100*e.get(m, 0)/e['frames']:.0f} %)" for m in M) + " |")
     if "radar_centric" in near:
-        c, dyn, cells, parts, within4, nframes = near["radar_centric"]
+        c, dyn, cells, parts, within4, nframes, unseen, around = near["radar_centric"]
         w(f"\nWhat limits it (radar-centric): around the centre of the most seen object ({c}) the grid holds on "
-          f"average {dyn:.1f} dynamic of {cells:.0f} cells within 1 m and {parts:.1f} particles. " +
-          ("The bus's radar points lie on its front face (scene-0916), about 5 m ahead of the centre of its 12 m "
-           "box, so an object on them is 2–4 m from that centre. " if "bus" in c else "") +
-          f"A prediction within 4 m of its centre in {within4} of its {nframes} frames (within the 2 m gate: the "
-          "count above). One detection puts at "
+          f"average {dyn:.1f} dynamic of {cells:.0f} cells within 1 m and {parts:.1f} particles. "
+          f"A prediction within 4 m of that centre in {within4} of its {nframes} frames (within the 2 m gate: the "
+          f"count above); none within 8 m in {unseen} frames, {around:.1f} predictions within 8 m on average in the "
+          "others. " +
+          ("The bus is 12 m long (scene-0916): its points lie on its front and side, the points' mean about 2.5 m ahead of its "
+           "box centre (median), and at 2 Hz the objects on it are parts of its length (relative to the box centre "
+           "the nearest object lies 4 m behind to 6 m ahead along its heading), so a part 2–4 m from the points' "
+           "mean is common. " if "bus" in c else "") +
+          "One detection puts at "
           "most f_d(0)·rcs' ≈ 0.4·rcs' occupied mass on a cell (eqs. 6, 12); at 13–20 Hz a moving object's cells "
           "are hit several times before it leaves them, at 2 Hz a bus at 5 m/s has moved 2.5 m before the same "
           "radar sees it again, into cells the radars saw free just before. The slow-radar rule "
