@@ -383,10 +383,23 @@ def nuscenes_section():
             around = [sum(math.hypot(x - float(g["x"]), y - float(g["y"])) < 8.0 for x, y in pred_at.get(g["timestamp_us"], []))
                       for g in tg]
             seen = [a for a in around if a > 0]
+            # Frames by the box's speed (nearest annotation, speed to its neighbours): fast / slow.
+            v = boxes.get(top, [])
+            def box_speed(t_us):
+                if not v: return 0.0
+                k = min(range(len(v)), key=lambda j: abs(v[j][0] - t_us))
+                return speed(v, k)
+            by_speed = {}
+            for g in tg:
+                e = by_speed.setdefault(box_speed(int(g["timestamp_us"])) >= 3.0, [0, 0, 0])
+                e[0] += 1
+                e[1] += float(g["nearest_pred_m"]) < 2.0
+            for g, a in zip(tg, around):
+                if a == 0: by_speed[box_speed(int(g["timestamp_us"])) >= 3.0][2] += 1
             near[m] = (icat.get(top, ""), sum(int(g["dynamic_cells_1m"]) for g in tg) / len(tg),
                        sum(int(g["cells_1m"]) for g in tg) / len(tg), sum(int(g["particles_1m"]) for g in tg) / len(tg),
                        sum(float(g["nearest_pred_m"]) < 4.0 for g in tg), len(tg),
-                       len(around) - len(seen), sum(seen) / len(seen) if seen else 0.0)
+                       len(around) - len(seen), sum(seen) / len(seen) if seen else 0.0, by_speed)
         for r in gts:
             e = per_track.setdefault(r["track_id"], {"class": r["class"], "frames": 0})
             e["frames"] += 1 if m == M[0] else 0
@@ -398,12 +411,16 @@ def nuscenes_section():
         w(f"| {tid[:8]} | {icat.get(tid, e['class'])} | {e['frames']} | " +
           " | ".join(f"{e.get(m, 0)} ({100*e.get(m, 0)/e['frames']:.0f} %)" for m in M) + " |")
     if "radar_centric" in near:
-        c, dyn, cells, parts, within4, nframes, unseen, around = near["radar_centric"]
+        c, dyn, cells, parts, within4, nframes, unseen, around, by_speed = near["radar_centric"]
+        fast, slow = by_speed.get(True, [0, 0, 0]), by_speed.get(False, [0, 0, 0])
         w(f"\nWhat limits it (radar-centric): around the centre of the most seen object ({c}) the grid holds on "
           f"average {dyn:.1f} dynamic of {cells:.0f} cells within 1 m and {parts:.1f} particles. "
           f"A prediction within 4 m of that centre in {within4} of its {nframes} frames (within the 2 m gate: the "
           f"count above); none within 8 m in {unseen} frames, {around:.1f} predictions within 8 m on average in the "
-          "others. " +
+          f"others. While its box moves at 3 m/s or faster it is matched in {fast[1]} of {fast[0]} frames ({fast[2]} "
+          f"without a prediction within 8 m); slower (pulling in to its stop, 3 → 0.5 m/s) in {slow[1]} of {slow[0]} "
+          f"({slow[2]} without one; dogm_eval --details: frame_details.csv counts clusters in those frames dropped as "
+          "unproven new tracks or as incoherent, which of them lie on the bus is not resolved there). " +
           ("The bus is 12 m long (scene-0916): its points lie on its front and side, the points' mean about 2.5 m ahead of its "
            "box centre (median), and at 2 Hz the objects on it are parts of its length (relative to the box centre "
            "the nearest object lies 4 m behind to 6 m ahead along its heading), so a part 2–4 m from the points' "
