@@ -418,7 +418,7 @@ def nuscenes_section():
           f"A prediction within 4 m of that centre in {within4} of its {nframes} frames (within the 2 m gate: the "
           f"count above); none within 8 m in {unseen} frames, {around:.1f} predictions within 8 m on average in the "
           f"others. While its box moves at 3 m/s or faster it is matched in {fast[1]} of {fast[0]} frames ({fast[2]} "
-          f"without a prediction within 8 m); slower (pulling in to its stop, 3 → 0.5 m/s) in {slow[1]} of {slow[0]} "
+          f"without a prediction within 8 m); slower{' (pulling in to its stop)' if 'bus' in c else ''} in {slow[1]} of {slow[0]} "
           f"({slow[2]} without one; dogm_eval --details: frame_details.csv counts clusters in those frames dropped as "
           "unproven new tracks or as incoherent, which of them lie on the bus is not resolved there). " +
           ("The bus is 12 m long (scene-0916): its points lie on its front and side, the points' mean about 2.5 m ahead of its "
