@@ -484,19 +484,20 @@ NuScenesScene NuScenesScene::open(const std::string& root, const std::string& sc
     });
     // Speed of each annotation's centre to its neighbouring annotations. A cycle with a rider
     // moves when its centre does; a box labelled moving whose centre stands is static.
+    const bool has_neighbours = an.size() >= 2;
     std::vector<double> speed(an.size(), 0.0);
-    for (std::size_t k = 0; k < an.size() && an.size() >= 2; ++k) {
+    for (std::size_t k = 0; has_neighbours && k < an.size(); ++k) {
       const std::size_t a = k == 0 ? 0 : k - 1, b = k + 1 < an.size() ? k + 1 : k;
       const double dt = secondsBetween(an[a].timestamp_us, an[b].timestamp_us);
       if (dt > 0.0) speed[k] = std::hypot(an[b].x - an[a].x, an[b].y - an[a].y) / dt;
     }
     for (std::size_t k = 0; k < an.size(); ++k) {
       if (an[k].moving) {
-        if (an.size() >= 2 && speed[k] < options.standing_speed_mps) {
+        if (has_neighbours && speed[k] < options.standing_speed_mps) {
           an[k].moving = false;
           ++impl->stats.standing_annotations;
         }
-      } else if (an[k].with_rider && an.size() >= 2) {
+      } else if (an[k].with_rider && has_neighbours) {
         an[k].moving = speed[k] > options.cycle_moving_speed_mps;
       }
     }

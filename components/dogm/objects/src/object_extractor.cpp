@@ -83,8 +83,7 @@ void ObjectExtractor::gather(const GridGeometry& geom, const CellGrid& cells,
   // that particles carry into cells no scan has seen occupied lately (unobserved space, the
   // smear of untested birth velocities) does not make an object.
   const bool backed_rule = p_.cells.max_since_occupied_s > 0.0 && !cells.last_occupied_us.empty();
-  const auto max_since_us = static_cast<std::int64_t>(
-      std::llround(window(p_.cells.max_since_occupied_s, scan_period_s) / kUsToS));
+  const std::int64_t max_since_us = windowUs(p_.cells.max_since_occupied_s, scan_period_s);
   const int reach = static_cast<int>(p_.cells.occupied_radius_m / geom.resolution_m + 1e-9);
   const auto recent = [&](int col, int row) {
     const std::int64_t last = cells.last_occupied_us[static_cast<std::size_t>(row) * geom.width +
@@ -93,8 +92,7 @@ void ObjectExtractor::gather(const GridGeometry& geom, const CellGrid& cells,
   };
   const bool doppler_rule = p_.tracking.doppler_proof_s > 0.0 && !cells.last_occupied_us.empty() &&
                             !cells.last_occupied_vr.empty();
-  const auto doppler_us = static_cast<std::int64_t>(
-      std::llround(window(p_.tracking.doppler_window_s, scan_period_s) / kUsToS));
+  const std::int64_t doppler_us = windowUs(p_.tracking.doppler_window_s, scan_period_s);
   std::size_t i = 0;
   while (i < n) {
     const std::int32_t c = particles.cell[i];
@@ -306,8 +304,7 @@ const std::vector<ObjectState>& ObjectExtractor::finish(const ExtractionInput& i
 
 void ObjectExtractor::associate(std::int64_t timestamp_us, double scan_period_s) {
   // Tracks not seen for longer than max_coast_s are gone (their ids are not reused).
-  const auto max_coast_us = static_cast<std::int64_t>(
-      std::llround(window(p_.tracking.max_coast_s, scan_period_s) / kUsToS));
+  const std::int64_t max_coast_us = windowUs(p_.tracking.max_coast_s, scan_period_s);
   tracks_.erase(
       std::remove_if(tracks_.begin(), tracks_.end(),
                      [&](const Track& t) { return timestamp_us - t.last_us > max_coast_us; }),

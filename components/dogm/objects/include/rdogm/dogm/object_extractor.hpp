@@ -3,6 +3,8 @@
 // stable ids and a meaningful age. Pure core: no middleware. World frame, SI units.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <tuple>
 #include <vector>
@@ -126,6 +128,10 @@ class ObjectExtractor {
   /// A look-back window of w_s (0: rule off) widened to tracking.min_scan_periods scan periods.
   double window(double w_s, double scan_period_s) const {
     return w_s > 0.0 ? std::max(w_s, p_.tracking.min_scan_periods * scan_period_s) : 0.0;
+  }
+  /// The same in microseconds.
+  std::int64_t windowUs(double w_s, double scan_period_s) const {
+    return static_cast<std::int64_t>(std::llround(window(w_s, scan_period_s) / 1e-6));
   }
 
   ObjectParams p_;
