@@ -66,7 +66,18 @@ tracking:
   doppler_proof_s: 0.12
   doppler_min_speed_mps: 1.0
   doppler_window_s: 0.1
+  # Vacated proof: a track whose cluster never held, for doppler_proof_s, a cell hit within
+  # doppler_window_s by a detection with |range rate| >= vacate_doppler_min_speed_mps is reported
+  # only once no cell within vacate_radius_m of where its centre was vacate_window_s ago was
+  # measured occupied in the last vacate_since_s (a mover leaves its cells; false dynamic patches
+  # on static structure are short-lived and stay on occupied cells; docs/objects.md step 6).
+  # vacate_window_s 0 = off.
+  vacate_window_s: 2.0
+  vacate_radius_m: 0.4
+  vacate_since_s: 0.3
+  vacate_doppler_min_speed_mps: 0.5
   # Every look-back window above (cells.max_since_occupied_s, doppler_window_s, motion_window_s,
-  # max_coast_s) is at least this many scan periods of the slowest radar as the filter measures
-  # them (0.6 s at nuScenes' 2 Hz key frames; none of them changes at 13 Hz or faster). 0 = as written.
+  # vacate_window_s, vacate_since_s, max_coast_s) is at least this many scan periods of the slowest
+  # radar as the filter measures them (0.6 s at nuScenes' 2 Hz key frames; none of them changes at
+  # 13 Hz or faster). 0 = as written.
   min_scan_periods: 1.2

@@ -71,10 +71,12 @@ ObjectParams shippedParams() {
   return ObjectParams::fromYamlFile(std::string(RDOGM_CONFIG_DIR) + "/objects.yaml");
 }
 
-// The shipped config without the motion proof (single-frame extraction is reported at once).
+// The shipped config without the motion and vacated proofs (single-frame extraction is reported
+// at once).
 ObjectParams testParams() {
   ObjectParams p = shippedParams();
   p.tracking.motion_window_s = 0.0;
+  p.tracking.vacate_window_s = 0.0;
   p.score.age_share = 0.5;  // so that the age term is visible in the score test
   return p;
 }
@@ -361,6 +363,67 @@ TEST(ObjectExtractor, DopplerProofReportsYoungTracksWithMovingDetections) {
   ObjectParams off = p;
   off.tracking.doppler_proof_s = 0.0;
   EXPECT_EQ(run(off, 6.0f, 0), (std::vector<std::size_t>(6, 0)));
+}
+
+// tracking.vacate_*: a track without the radar's evidence of motion (no cell of its cluster hit
+// by a detection with |range rate| >= vacate_doppler_min_speed_mps for doppler_proof_s) is
+// reported only once the place where its centre was vacate_window_s ago is no longer measured
+// occupied; once proven it stays proven. A blob at 2 m/s, frames of 50 ms, 0.5 s window: reported
+// from the tenth frame on; never while its old place stays occupied (static structure under a
+// drifting patch); from the motion proof on with a range rate of 0.7 m/s (exempt) or the rule off.
+TEST(ObjectExtractor, VacatedProofHoldsBackTracksWithoutDopplerUntilTheirOldPlaceIsFree) {
+  ObjectParams p = shippedParams();
+  p.tracking.motion_window_s = 0.2;   // proven motion from the fourth frame
+  p.tracking.doppler_proof_s = 0.09;  // two frame intervals
+  p.tracking.doppler_min_speed_mps = 1.0;
+  p.tracking.doppler_window_s = 0.1;
+  p.tracking.vacate_window_s = 0.5;
+  p.tracking.vacate_radius_m = 0.4;
+  p.tracking.vacate_since_s = 0.3;
+  p.tracking.vacate_doppler_min_speed_mps = 0.5;
+  p.cells.max_since_occupied_s = 0.0;  // every dynamic cell counts (not under test here)
+  constexpr std::int64_t kDtUs = 50'000;
+  constexpr int kFrames = 16;
+  // `stamp_from`: the frame from which the place of the centre 0.5 s earlier is measured occupied.
+  const auto run = [&](const ObjectParams& params, float vr, int stamp_from) {
+    Scene s;
+    s.cells.enableOccupiedHold();
+    ObjectExtractor ex(params);
+    std::vector<std::size_t> reported;
+    std::size_t not_vacated = 0;
+    for (int k = 0; k < kFrames; ++k) {
+      const std::int64_t t = 1'000'000 + k * kDtUs;
+      const double x = -10.0 + 2.0 * k * kDtUs * 1e-6;
+      s.build({Blob{x, 0.0, 1.0, 0.6, 2.0, 0.0}}, t, 1'000'000, 700 + k);
+      const auto c = static_cast<std::size_t>(s.geom.cellIndex(x, 0.0));
+      s.cells.last_occupied_us[c] = t;
+      s.cells.last_occupied_vr[c] = vr;
+      if (k >= stamp_from) {
+        const auto old = static_cast<std::size_t>(s.geom.cellIndex(x - 1.0, 0.0));
+        s.cells.last_occupied_us[old] = t;
+      }
+      reported.push_back(ex.extract(s.geom, s.cells, s.particles, t).size());
+      not_vacated += ex.lastStats().not_vacated;
+    }
+    return std::make_pair(reported, not_vacated);
+  };
+  const auto from = [](int k0) {
+    std::vector<std::size_t> v(kFrames, 0);
+    for (int k = k0; k < kFrames; ++k) v[static_cast<std::size_t>(k)] = 1;
+    return v;
+  };
+  const auto vacated = run(p, 0.0f, kFrames);
+  EXPECT_EQ(vacated.first, from(10));
+  EXPECT_EQ(vacated.second, 6u);  // frames 4-9: motion proven, the window not yet over
+  EXPECT_EQ(run(p, 0.0f, 0).first, from(kFrames));  // its old place stays occupied
+  EXPECT_EQ(run(p, 0.0f, 11).first, from(10));      // proven once, stays proven
+  EXPECT_EQ(run(p, 0.7f, 0).first, from(4));        // the radar saw it move: exempt
+  ObjectParams strict = p;
+  strict.tracking.vacate_doppler_min_speed_mps = 1.0;
+  EXPECT_EQ(run(strict, 0.7f, 0).first, from(kFrames));
+  ObjectParams off = p;
+  off.tracking.vacate_window_s = 0.0;
+  EXPECT_EQ(run(off, 0.0f, 0).first, from(4));
 }
 
 // tracking.extent_tau_s: the class rule's length is an EMA with a time constant, not a per-frame

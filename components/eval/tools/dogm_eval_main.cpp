@@ -381,7 +381,8 @@ int run(const Options& opt) {
     frame_details_out.open(stage.path("frame_details.csv"));
     frame_details_out
         << "sequence,timestamp_us,particles,dynamic_cells,clustered_particles,clusters,"
-           "dropped_small,dropped_slow,dropped_long,dropped_incoherent,unproven,not_moving,objects,"
+           "dropped_small,dropped_slow,dropped_long,dropped_incoherent,unproven,not_moving,not_"
+           "vacated,objects,"
            "gt\n";
     gt_details_out.open(stage.path("gt_details.csv"));
     gt_details_out
@@ -500,8 +501,8 @@ int run(const Options& opt) {
                           << st.dynamic_cells << ',' << st.clustered_particles << ',' << st.clusters
                           << ',' << st.dropped_small << ',' << st.dropped_slow << ','
                           << st.dropped_long << ',' << st.dropped_incoherent << ',' << st.unproven
-                          << ',' << st.not_moving << ',' << frame.predictions.size() << ','
-                          << frame.gt.size() << '\n';
+                          << ',' << st.not_moving << ',' << st.not_vacated << ','
+                          << frame.predictions.size() << ',' << frame.gt.size() << '\n';
       }
       if (gt_details_out.is_open()) {
         for (const auto& g : frame.gt) {

@@ -46,6 +46,7 @@ void ExtractionInput::clear() {
   cell_slot.clear();
   cell_p_dynamic.clear();
   cell_doppler.clear();
+  occupied_recent.clear();
 }
 
 const std::vector<ObjectState>& ObjectExtractor::extract(const DogmFilter& filter,
@@ -122,8 +123,11 @@ void ObjectExtractor::gather(const GridGeometry& geom, const CellGrid& cells,
       if (doppler_rule) {
         const auto ci = static_cast<std::size_t>(c);
         const std::int64_t last = cells.last_occupied_us[ci];
-        doppler = last != CellGrid::kNeverUs && timestamp_us - last <= doppler_us &&
-                  cells.last_occupied_vr[ci] >= p_.tracking.doppler_min_speed_mps;
+        const bool recent_hit = last != CellGrid::kNeverUs && timestamp_us - last <= doppler_us;
+        const float vr = cells.last_occupied_vr[ci];
+        doppler = static_cast<std::uint8_t>(
+            (recent_hit && vr >= p_.tracking.doppler_min_speed_mps ? 1u : 0u) |
+            (recent_hit && vr >= p_.tracking.vacate_doppler_min_speed_mps ? 2u : 0u));
       }
       out.cell_doppler.push_back(doppler);
       for (std::size_t k = i; k < e; ++k) {
@@ -137,6 +141,22 @@ void ObjectExtractor::gather(const GridGeometry& geom, const CellGrid& cells,
       }
     }
     i = std::max(e, i + 1);
+  }
+  // 2. Where the vacated proof looks: the cells measured occupied lately, one bit each
+  // (kNeverUs is far enough in the past that now − kNeverUs neither overflows nor is recent).
+  if (p_.tracking.vacate_window_s > 0.0 && !cells.last_occupied_us.empty()) {
+    const std::int64_t since_us = windowUs(p_.tracking.vacate_since_s, scan_period_s);
+    const std::int64_t* last = cells.last_occupied_us.data();
+    const std::size_t nc = cells.last_occupied_us.size();
+    out.occupied_recent.assign((nc + 63) / 64, 0u);
+    for (std::size_t w = 0; w < out.occupied_recent.size(); ++w) {
+      const std::size_t b0 = w * 64, b1 = std::min(nc, b0 + 64);
+      std::uint64_t bits = 0;
+      for (std::size_t ci = b0; ci < b1; ++ci) {
+        bits |= static_cast<std::uint64_t>(timestamp_us - last[ci] <= since_us) << (ci - b0);
+      }
+      out.occupied_recent[w] = bits;
+    }
   }
 }
 
@@ -189,6 +209,7 @@ const std::vector<ObjectState>& ObjectExtractor::finish(const ExtractionInput& i
       cl.mw = cl.mwvx = cl.mwvy = cl.mwvv = 0.0;
       cl.n = 0;
       cl.doppler = false;
+      cl.moving = false;
       cl.last_cell = -1;
       cl.cell_centres.clear();
     }
@@ -220,7 +241,8 @@ const std::vector<ObjectState>& ObjectExtractor::finish(const ExtractionInput& i
       if (c != cl.last_cell) {
         cl.last_cell = c;
         cl.sum_pd += in.cell_p_dynamic[in.cell_slot[k]];
-        if (!in.cell_doppler.empty() && in.cell_doppler[in.cell_slot[k]]) cl.doppler = true;
+        if (!in.cell_doppler.empty() && (in.cell_doppler[in.cell_slot[k]] & 1u)) cl.doppler = true;
+        if (!in.cell_doppler.empty() && (in.cell_doppler[in.cell_slot[k]] & 2u)) cl.moving = true;
         double cx = 0.0, cy = 0.0;
         geom.cellCenter(c, cx, cy);
         cl.cell_centres.push_back(cluster::Point2{cx, cy});
@@ -274,6 +296,7 @@ const std::vector<ObjectState>& ObjectExtractor::finish(const ExtractionInput& i
       det.velocity_std_mps = std::sqrt(std::max(0.0, var) / 2.0);
       det.mean_p_dynamic = cl.sum_pd / static_cast<double>(det.cells);
       det.doppler = cl.doppler;
+      det.moving = cl.moving;
       const double ratio = p_.filter.max_velocity_spread_ratio;
       if (det.velocity_std_mps > p_.filter.max_velocity_std_mps ||
           (ratio > 0.0 && mature && det.velocity_std_mps > ratio * speed) ||
@@ -298,11 +321,31 @@ const std::vector<ObjectState>& ObjectExtractor::finish(const ExtractionInput& i
       cand_details_.push_back(det);
     }
   }
-  associate(timestamp_us, in.scan_period_s);
+  associate(in);
   return objects_;
 }
 
-void ObjectExtractor::associate(std::int64_t timestamp_us, double scan_period_s) {
+bool ObjectExtractor::occupiedNear(const ExtractionInput& in, double x_m, double y_m) const {
+  const GridGeometry& g = in.geometry;
+  const double r = p_.tracking.vacate_radius_m;
+  const int c0 = std::max(0, g.colOf(x_m - r)), c1 = std::min(g.width - 1, g.colOf(x_m + r));
+  const int r0 = std::max(0, g.rowOf(y_m - r)), r1 = std::min(g.height - 1, g.rowOf(y_m + r));
+  for (int row = r0; row <= r1; ++row) {
+    const double dy = g.cellCenterY(row) - y_m;
+    for (int col = c0; col <= c1; ++col) {
+      const double dx = g.cellCenterX(col) - x_m;
+      if (dx * dx + dy * dy > r * r) continue;
+      const auto ci = static_cast<std::size_t>(row) * static_cast<std::size_t>(g.width) +
+                      static_cast<std::size_t>(col);
+      if ((in.occupied_recent[ci >> 6] >> (ci & 63u)) & 1u) return true;
+    }
+  }
+  return false;
+}
+
+void ObjectExtractor::associate(const ExtractionInput& in) {
+  const std::int64_t timestamp_us = in.timestamp_us;
+  const double scan_period_s = in.scan_period_s;
   // Tracks not seen for longer than max_coast_s are gone (their ids are not reused).
   const std::int64_t max_coast_us = windowUs(p_.tracking.max_coast_s, scan_period_s);
   tracks_.erase(
@@ -371,28 +414,54 @@ void ObjectExtractor::associate(std::int64_t timestamp_us, double scan_period_s)
     tr->vy_mps = o.vy_mps;
     tr->last_us = timestamp_us;
     if (cand_details_[c].doppler) tr->doppler_s += frame_s;
+    if (cand_details_[c].moving) tr->moving_s += frame_s;
     // Motion proof over the window: the centre must have moved.
     const double win_s = window(p_.tracking.motion_window_s, scan_period_s);
+    const double vac_s =
+        in.occupied_recent.empty() ? 0.0 : window(p_.tracking.vacate_window_s, scan_period_s);
+    const double keep_s = std::max(win_s, vac_s);
+    auto& h = tr->history;
+    if (keep_s > 0.0) {
+      const auto keep_us = static_cast<std::int64_t>(std::llround(keep_s / kUsToS));
+      h.push_back(Track::Sample{timestamp_us, o.x_m, o.y_m});
+      // Keep exactly one sample at or before now − the longest window, drop older ones.
+      std::size_t drop = 0;
+      while (drop + 1 < h.size() && h[drop + 1].t_us <= timestamp_us - keep_us) ++drop;
+      if (drop > 0) h.erase(h.begin(), h.begin() + static_cast<std::ptrdiff_t>(drop));
+    }
+    // The newest sample at or before now − w_us (nullptr: the track is younger than w_us).
+    const auto reference = [&](double w_s) -> const Track::Sample* {
+      const auto w_us = static_cast<std::int64_t>(std::llround(w_s / kUsToS));
+      const Track::Sample* ref = nullptr;
+      for (const Track::Sample& smp : h) {
+        if (smp.t_us > timestamp_us - w_us) break;
+        ref = &smp;
+      }
+      return ref;
+    };
+    const double proof_s = p_.tracking.doppler_proof_s;
+    const bool doppler_proven = proof_s > 0.0 && tr->doppler_s >= proof_s;
     bool report = true;
     if (win_s > 0.0) {
-      const auto win_us = static_cast<std::int64_t>(std::llround(win_s / kUsToS));
-      auto& h = tr->history;
-      h.push_back(Track::Sample{timestamp_us, o.x_m, o.y_m});
-      // Keep exactly one sample at or before now − window (the reference), drop older ones.
-      std::size_t drop = 0;
-      while (drop + 1 < h.size() && h[drop + 1].t_us <= timestamp_us - win_us) ++drop;
-      if (drop > 0) h.erase(h.begin(), h.begin() + static_cast<std::ptrdiff_t>(drop));
-      if (h.front().t_us > timestamp_us - win_us) {
-        const double proof_s = p_.tracking.doppler_proof_s;
-        report = p_.tracking.report_unproven || (proof_s > 0.0 && tr->doppler_s >= proof_s);
+      const Track::Sample* ref = reference(win_s);
+      if (ref == nullptr) {
+        report = p_.tracking.report_unproven || doppler_proven;
         if (!report) ++stats_.unproven;
       } else {
-        const double dt_s = static_cast<double>(timestamp_us - h.front().t_us) * kUsToS;
-        const double moved_mps = std::hypot(o.x_m - h.front().x_m, o.y_m - h.front().y_m) / dt_s;
+        const double dt_s = static_cast<double>(timestamp_us - ref->t_us) * kUsToS;
+        const double moved_mps = std::hypot(o.x_m - ref->x_m, o.y_m - ref->y_m) / dt_s;
         report = moved_mps >=
                  std::max(p_.tracking.motion_min_speed_mps, p_.tracking.motion_min_ratio * speed);
         if (!report) ++stats_.not_moving;
       }
+    }
+    // Vacated proof of a track without the radar's evidence of motion (latched once passed).
+    const bool moving_proven = proof_s > 0.0 && tr->moving_s >= proof_s;
+    if (report && vac_s > 0.0 && !doppler_proven && !moving_proven && !tr->vacated) {
+      const Track::Sample* ref = reference(vac_s);
+      tr->vacated = ref != nullptr && !occupiedNear(in, ref->x_m, ref->y_m);
+      report = tr->vacated || (ref == nullptr && p_.tracking.report_unproven);
+      if (!report) ++stats_.not_vacated;
     }
     o.id = tr->id;
     o.age_s = static_cast<double>(timestamp_us - tr->first_us) * kUsToS;

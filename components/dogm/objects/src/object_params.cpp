@@ -127,6 +127,10 @@ ObjectParams ObjectParams::fromYaml(const YAML::Node& root, const config::Source
     s.get("doppler_proof_s", p.tracking.doppler_proof_s);
     s.get("doppler_min_speed_mps", p.tracking.doppler_min_speed_mps);
     s.get("doppler_window_s", p.tracking.doppler_window_s);
+    s.get("vacate_window_s", p.tracking.vacate_window_s);
+    s.get("vacate_radius_m", p.tracking.vacate_radius_m);
+    s.get("vacate_since_s", p.tracking.vacate_since_s);
+    s.get("vacate_doppler_min_speed_mps", p.tracking.vacate_doppler_min_speed_mps);
     s.get("min_scan_periods", p.tracking.min_scan_periods);
     s.finish();
   }
@@ -178,6 +182,13 @@ void ObjectParams::validate() const {
   nonNegative("tracking.doppler_window_s", tracking.doppler_window_s);
   if (tracking.doppler_window_s > 3600.0) fail("tracking.doppler_window_s", "must be <= 3600");
   nonNegative("tracking.motion_window_s", tracking.motion_window_s);
+  nonNegative("tracking.vacate_window_s", tracking.vacate_window_s);
+  if (tracking.vacate_window_s > 60.0) fail("tracking.vacate_window_s", "must be <= 60");
+  nonNegative("tracking.vacate_radius_m", tracking.vacate_radius_m);
+  if (tracking.vacate_radius_m > 10.0) fail("tracking.vacate_radius_m", "must be <= 10");
+  nonNegative("tracking.vacate_since_s", tracking.vacate_since_s);
+  if (tracking.vacate_since_s > 60.0) fail("tracking.vacate_since_s", "must be <= 60");
+  nonNegative("tracking.vacate_doppler_min_speed_mps", tracking.vacate_doppler_min_speed_mps);
   nonNegative("tracking.min_scan_periods", tracking.min_scan_periods);
   if (tracking.min_scan_periods > 100.0) fail("tracking.min_scan_periods", "must be <= 100");
   nonNegative("tracking.motion_min_ratio", tracking.motion_min_ratio);

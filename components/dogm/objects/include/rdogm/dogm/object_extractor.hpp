@@ -28,6 +28,7 @@ struct ObjectDetail {
   double velocity_std_mps = 0.0;  ///< weighted spread of the velocity's particles (RMS per axis)
   double mean_p_dynamic = 0.0;    ///< mean P(dyn) of its cells
   bool doppler = false;  ///< holds a cell with a recent moving detection (tracking.doppler_*)
+  bool moving = false;
 };
 
 /// What the last extract() saw (for diagnostics and the evaluation report).
@@ -44,6 +45,7 @@ struct ExtractionStats {
   std::size_t new_tracks = 0;           ///< objects that got a new id this frame
   std::size_t unproven = 0;             ///< clusters not reported: track too young to prove motion
   std::size_t not_moving = 0;           ///< clusters not reported: track centre did not move
+  std::size_t not_vacated = 0;  ///< clusters not reported: no Doppler, old place still occupied
 };
 
 /// What object extraction needs of one filter state, gathered by ObjectExtractor::gather(): the
@@ -67,6 +69,9 @@ struct ExtractionInput {
   // per gathered cell (ascending cell order)
   std::vector<float> cell_p_dynamic;       ///< P(dyn) of the cell
   std::vector<std::uint8_t> cell_doppler;  ///< recent moving detection (tracking.doppler_*)
+  /// Every grid cell (row-major, one bit each): measured occupied within tracking.vacate_since_s;
+  /// empty when the vacated proof is off.
+  std::vector<std::uint64_t> occupied_recent;
   void clear();
 };
 
@@ -108,6 +113,7 @@ class ObjectExtractor {
     double mw = 0.0, mwvx = 0.0, mwvy = 0.0, mwvv = 0.0;  ///< tested particles (velocity)
     double sum_pd = 0.0;
     bool doppler = false;
+    bool moving = false;
     std::uint32_t n = 0;
     std::int32_t last_cell = -1;
     std::vector<cluster::Point2> cell_centres;
@@ -121,10 +127,14 @@ class ObjectExtractor {
       std::int64_t t_us;
       double x_m, y_m;
     };
-    std::vector<Sample> history;  ///< centres over the last motion window (oldest first)
+    std::vector<Sample> history;  ///< centres over the longest proof window (oldest first)
     double doppler_s = 0.0;       ///< frame time during which its cluster had ObjectDetail::doppler
+    double moving_s = 0.0;
+    bool vacated = false;  ///< passed the vacated proof once (tracking.vacate_*)
   };
-  void associate(std::int64_t timestamp_us, double scan_period_s);
+  void associate(const ExtractionInput& in);
+  /// Whether a cell within tracking.vacate_radius_m of (x_m, y_m) is set in in.occupied_recent.
+  bool occupiedNear(const ExtractionInput& in, double x_m, double y_m) const;
   /// A look-back window of w_s (0: rule off) widened to tracking.min_scan_periods scan periods.
   double window(double w_s, double scan_period_s) const {
     return w_s > 0.0 ? std::max(w_s, p_.tracking.min_scan_periods * scan_period_s) : 0.0;

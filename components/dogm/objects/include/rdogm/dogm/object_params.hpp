@@ -122,9 +122,21 @@ struct ObjectTrackingParams {
   double doppler_proof_s = 0.12;
   double doppler_min_speed_mps = 1.0;
   double doppler_window_s = 0.1;
+  /// Vacated proof of a track without the radar's evidence of motion (its cluster did not hold,
+  /// for doppler_proof_s of frame time, a cell measured occupied within doppler_window_s by a
+  /// detection with |range rate| >= vacate_doppler_min_speed_mps): reported only once no cell
+  /// within vacate_radius_m of where its centre was vacate_window_s ago has been measured occupied
+  /// within the last vacate_since_s; once proven it stays proven. A mover leaves its cells; the
+  /// patches of false dynamic cells on static structure are short-lived and stay on occupied cells.
+  /// vacate_window_s 0 = off.
+  double vacate_window_s = 2.0;
+  double vacate_radius_m = 0.4;
+  double vacate_since_s = 0.3;
+  double vacate_doppler_min_speed_mps = 0.5;
   /// Every look-back window (cells.max_since_occupied_s, doppler_window_s, motion_window_s,
-  /// max_coast_s) is at least this many scan periods of the slowest radar, as the filter measured
-  /// them: the previous scan of a 2 Hz radar stays inside the windows. 0 = the windows as written.
+  /// vacate_window_s, vacate_since_s, max_coast_s) is at least this many scan periods of the
+  /// slowest radar, as the filter measured them: the previous scan of a 2 Hz radar stays inside the
+  /// windows. 0 = the windows as written.
   double min_scan_periods = 1.2;
 };
 
