@@ -227,7 +227,7 @@ def ped_misses():
     dropped = sum(1 for r in late if int(fr[r["timestamp_us"]]["dropped_incoherent"]) > 0)
     return len(gt), first, early, dropped, len(late) - dropped
 n_gt, n_first, n_early, n_dropped, n_other = ped_misses()
-w(f"- **Precision: false dynamic cells dominate.** Of the unmatched predictions, {share(dcv,'false_dynamic'):.0f} % "
+w(f"- **Precision: false dynamic cells and fragments.** Of the unmatched predictions, {share(dcv,'false_dynamic'):.0f} % "
   f"(crossing vehicle), {share(dcp,'false_dynamic'):.0f} % (crossing pedestrian) and {share(dur,'false_dynamic'):.0f} % (urban) have no "
   f"ground truth within 6 m; fragments are {share(dcv,'fragments'):.0f} / {share(dcp,'fragments'):.0f} / {share(dur,'fragments'):.0f} %. "
   "Three rules keep false dynamic cells on static structure down (docs/algorithm.md, choices 6 and 9). "
@@ -242,7 +242,10 @@ w(f"- **Precision: false dynamic cells dominate.** Of the unmatched predictions,
   "is left on the crossing car is mostly particle smear around and behind the car (random velocities, clusters "
   "16–40 m long); the cluster filter on velocity spread / speed (docs/objects.md step 4) drops most of it, and "
   "only dynamic cells within 1 m of a cell measured occupied in the last 0.3 s are clustered (docs/objects.md "
-  "step 1), which keeps the smear in unobserved space out of the clusters.")
+  "step 1), which keeps the smear in unobserved space out of the clusters. The patches that still pass live for "
+  "less than two seconds: a track that the radar never saw move (no detection with |range rate| ≥ 0.5 m/s in "
+  "its cluster) is reported only once the place where it was 2 s ago is no longer measured occupied (the "
+  "vacated proof, docs/objects.md step 6; its effect over the scenario matrix is there).")
 w(f"- **Crossing pedestrian** is found: recall {100*cp['table1']['recall']:.1f} % at precision "
   f"{100*cp['table1']['precision']:.1f} %, Δv {cp['table1']['dv_mps']:.2f} m/s (targets ≥ 85 %, ≥ 60 %, ≤ 0.3 m/s; the paper "
   "83 %, 36 %, 0.14). Five radars at 20 Hz measure a cell ~100 times a second and a pedestrian gives about "
@@ -286,7 +289,10 @@ w(f"- **HSBOF-RS** (the published method as read in docs/algorithm.md, section H
   f"{100*hs_cp['recall']:.1f} % (3.2 %), precision {100*hs_cp['precision']:.1f} % (1.0 %). Its particles are born with "
   "velocities uniform over the 30 m/s disc and converge on an object only where the rays of the ray-cast ISM observe "
   "the space around it; elsewhere particles with wrong velocities keep their weight and fly on, which gives scattered "
-  "clusters (low precision) and the large Δv. Where the car's range rate vanishes mid-crossing, eqs. 8–9 make its "
+  "clusters and the large Δv. Most of those clusters live for less than two seconds and their cells stay "
+  "occupied, so the vacated proof of the shared object extraction holds them back (docs/objects.md step 6; with "
+  "it off, crossing car precision 33.0 % on this seed, 35.8 % over the three seeds): that, not the filter, is why "
+  "its precision is far above the paper's 12 %. Where the car's range rate vanishes mid-crossing, eqs. 8–9 make its "
   "cells static (the paper's Fig. 5); only particles carry dynamic mass into them.")
 ur2 = ur["table2"]
 low = [c for c in C if ur2["recall"][c] < 0.1 or ur2["precision"][c] < 0.1]
