@@ -177,6 +177,31 @@ void BM_Extraction_Particles(benchmark::State& st) {
   runExtraction(st, ClusterUnit::kParticles, static_cast<int>(st.range(0)));
 }
 
+// ObjectExtractor::gather alone (the part of the extraction on the filter's thread) on the
+// filter state after each paper cycle, two moving targets: with the shipped objects config
+// (arg 1: the vacated proof's bitmap of recently occupied cells over the whole grid) and with
+// tracking.vacate_window_s 0 (arg 0).
+void BM_Gather_Paper(benchmark::State& st) {
+  Fixture f(100.0, 2, 1000);
+  ObjectParams op = ObjectParams::fromYamlFile(RDOGM_BENCH_OBJECTS_CONFIG);
+  if (st.range(0) == 0) op.tracking.vacate_window_s = 0.0;
+  ObjectExtractor ex(op);
+  ExtractionInput in;
+  for (int k = 0; k < 10; ++k) {
+    f.prepareCycle();
+    for (const auto& scan : f.cycle) f.filter.update(scan);
+  }
+  for (auto _ : st) {
+    st.PauseTiming();
+    f.prepareCycle();
+    for (const auto& scan : f.cycle) f.filter.update(scan);
+    st.ResumeTiming();
+    ex.gather(f.filter, f.cycle[4].timestamp_us, in);
+    benchmark::DoNotOptimize(in.points.data());
+  }
+  st.counters["particles"] = static_cast<double>(in.points.size());
+}
+
 // The bandwidth floor: a plain copy of one full per-cell state (four float arrays + three u8
 // history arrays) of the paper grid.
 void BM_GridStateCopy_Paper(benchmark::State& st) {
@@ -393,6 +418,7 @@ BENCHMARK(BM_Cycle_Paper_Threads2)
 BENCHMARK(BM_Pipeline_Paper)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Extraction_Cells)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Extraction_Particles)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Gather_Paper)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GridStateCopy_Paper)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MeasuredCellsFloor_Paper)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Step_Prediction)->UseManualTime()->Unit(benchmark::kMillisecond);
