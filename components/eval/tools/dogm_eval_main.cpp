@@ -381,9 +381,8 @@ int run(const Options& opt) {
     frame_details_out.open(stage.path("frame_details.csv"));
     frame_details_out
         << "sequence,timestamp_us,particles,dynamic_cells,clustered_particles,clusters,"
-           "dropped_small,dropped_slow,dropped_long,dropped_incoherent,unproven,not_moving,not_"
-           "vacated,objects,"
-           "gt\n";
+           "dropped_small,dropped_slow,dropped_long,dropped_incoherent,unproven,not_moving,"
+           "not_vacated,objects,gt\n";
     gt_details_out.open(stage.path("gt_details.csv"));
     gt_details_out
         << "sequence,timestamp_us,track_id,class,x,y,vx,vy,nearest_pred_m,pred_vx,pred_vy,"

@@ -28,6 +28,8 @@ struct ObjectDetail {
   double velocity_std_mps = 0.0;  ///< weighted spread of the velocity's particles (RMS per axis)
   double mean_p_dynamic = 0.0;    ///< mean P(dyn) of its cells
   bool doppler = false;  ///< holds a cell with a recent moving detection (tracking.doppler_*)
+  /// The same with |range rate| >= tracking.vacate_doppler_min_speed_mps (the vacated proof's
+  /// exemption).
   bool moving = false;
 };
 
@@ -68,7 +70,9 @@ struct ExtractionInput {
   std::vector<std::uint32_t> cell_slot;  ///< index into cell_p_dynamic
   // per gathered cell (ascending cell order)
   std::vector<float> cell_p_dynamic;       ///< P(dyn) of the cell
-  std::vector<std::uint8_t> cell_doppler;  ///< recent moving detection (tracking.doppler_*)
+  /// Recent moving detection: bit 0 |range rate| >= tracking.doppler_min_speed_mps, bit 1 >=
+  /// tracking.vacate_doppler_min_speed_mps (both within tracking.doppler_window_s).
+  std::vector<std::uint8_t> cell_doppler;
   /// Every grid cell (row-major, one bit each): measured occupied within tracking.vacate_since_s;
   /// empty when the vacated proof is off.
   std::vector<std::uint64_t> occupied_recent;
@@ -129,8 +133,8 @@ class ObjectExtractor {
     };
     std::vector<Sample> history;  ///< centres over the longest proof window (oldest first)
     double doppler_s = 0.0;       ///< frame time during which its cluster had ObjectDetail::doppler
-    double moving_s = 0.0;
-    bool vacated = false;  ///< passed the vacated proof once (tracking.vacate_*)
+    double moving_s = 0.0;        ///< the same for ObjectDetail::moving
+    bool vacated = false;         ///< passed the vacated proof once (tracking.vacate_*)
   };
   void associate(const ExtractionInput& in);
   /// Whether a cell within tracking.vacate_radius_m of (x_m, y_m) is set in in.occupied_recent.
