@@ -241,8 +241,11 @@ const std::vector<ObjectState>& ObjectExtractor::finish(const ExtractionInput& i
       if (c != cl.last_cell) {
         cl.last_cell = c;
         cl.sum_pd += in.cell_p_dynamic[in.cell_slot[k]];
-        if (!in.cell_doppler.empty() && (in.cell_doppler[in.cell_slot[k]] & 1u)) cl.doppler = true;
-        if (!in.cell_doppler.empty() && (in.cell_doppler[in.cell_slot[k]] & 2u)) cl.moving = true;
+        if (!in.cell_doppler.empty()) {
+          const std::uint8_t flags = in.cell_doppler[in.cell_slot[k]];
+          cl.doppler = cl.doppler || (flags & 1u) != 0;
+          cl.moving = cl.moving || (flags & 2u) != 0;
+        }
         double cx = 0.0, cy = 0.0;
         geom.cellCenter(c, cx, cy);
         cl.cell_centres.push_back(cluster::Point2{cx, cy});
@@ -416,13 +419,11 @@ void ObjectExtractor::associate(const ExtractionInput& in) {
     if (cand_details_[c].doppler) tr->doppler_s += frame_s;
     if (cand_details_[c].moving) tr->moving_s += frame_s;
     // Motion proof over the window: the centre must have moved.
-    const double win_s = window(p_.tracking.motion_window_s, scan_period_s);
-    const double vac_s =
-        in.occupied_recent.empty() ? 0.0 : window(p_.tracking.vacate_window_s, scan_period_s);
-    const double keep_s = std::max(win_s, vac_s);
+    const std::int64_t win_us = windowUs(p_.tracking.motion_window_s, scan_period_s);
+    const std::int64_t vac_us =
+        in.occupied_recent.empty() ? 0 : windowUs(p_.tracking.vacate_window_s, scan_period_s);
     auto& h = tr->history;
-    if (keep_s > 0.0) {
-      const auto keep_us = static_cast<std::int64_t>(std::llround(keep_s / kUsToS));
+    if (const std::int64_t keep_us = std::max(win_us, vac_us); keep_us > 0) {
       h.push_back(Track::Sample{timestamp_us, o.x_m, o.y_m});
       // Keep exactly one sample at or before now − the longest window, drop older ones.
       std::size_t drop = 0;
@@ -430,8 +431,7 @@ void ObjectExtractor::associate(const ExtractionInput& in) {
       if (drop > 0) h.erase(h.begin(), h.begin() + static_cast<std::ptrdiff_t>(drop));
     }
     // The newest sample at or before now − w_us (nullptr: the track is younger than w_us).
-    const auto reference = [&](double w_s) -> const Track::Sample* {
-      const auto w_us = static_cast<std::int64_t>(std::llround(w_s / kUsToS));
+    const auto reference = [&](std::int64_t w_us) -> const Track::Sample* {
       const Track::Sample* ref = nullptr;
       for (const Track::Sample& smp : h) {
         if (smp.t_us > timestamp_us - w_us) break;
@@ -442,8 +442,8 @@ void ObjectExtractor::associate(const ExtractionInput& in) {
     const double proof_s = p_.tracking.doppler_proof_s;
     const bool doppler_proven = proof_s > 0.0 && tr->doppler_s >= proof_s;
     bool report = true;
-    if (win_s > 0.0) {
-      const Track::Sample* ref = reference(win_s);
+    if (win_us > 0) {
+      const Track::Sample* ref = reference(win_us);
       if (ref == nullptr) {
         report = p_.tracking.report_unproven || doppler_proven;
         if (!report) ++stats_.unproven;
@@ -457,8 +457,8 @@ void ObjectExtractor::associate(const ExtractionInput& in) {
     }
     // Vacated proof of a track without the radar's evidence of motion (latched once passed).
     const bool moving_proven = proof_s > 0.0 && tr->moving_s >= proof_s;
-    if (report && vac_s > 0.0 && !doppler_proven && !moving_proven && !tr->vacated) {
-      const Track::Sample* ref = reference(vac_s);
+    if (report && vac_us > 0 && !doppler_proven && !moving_proven && !tr->vacated) {
+      const Track::Sample* ref = reference(vac_us);
       tr->vacated = ref != nullptr && !occupiedNear(in, ref->x_m, ref->y_m);
       report = tr->vacated || (ref == nullptr && p_.tracking.report_unproven);
       if (!report) ++stats_.not_vacated;
