@@ -11,6 +11,7 @@ modifications:
   false_static_detection: true         # Radar-Dynablox (III-B-3)
   range_rate_particle_sampling: true   # radial birth velocity from the nearest range rate and the eq. 16 weight (III-B-4); off: uniform velocity, occupancy likelihood
   particles: dynamic_cells             # dynamic_cells (III-B-4: births in newly dynamic cells, per-cell resampling) | global_budget (HSBOF [4])
+  eq17_particle_share: true            # not the paper's: eq. 17 turns static into dynamic by P(v != 0) x the particles' share D / (D + S) of the cell's occupied mass (stray particles leave static cells static); false = as printed, the baseline's (docs/algorithm.md 17)
 
 grid:
   size_m: 100.0          # side of the square ego-centred grid (500 x 500 cells)
@@ -33,6 +34,7 @@ state:
   vr_threshold_mps: 0.5       # |v_r| above it counts as moving (paper Fig. 4)
   vr_noise_floor_mps: 0.1     # lower bound of the range-rate noise in P(v_r != 0) = Phi((|v_r| - thr) / sigma)
   evidence_reference_rate_hz: 12.0 # a scan of a radar slower than this (measured rate f) counts as 12 / f scans of its evidence (unknown U -> U^(12/f)): the evidence rules were chosen at 13-20 Hz; 0 = off (docs/algorithm.md 7)
+  free_to_dynamic: 1.0        # grid update: share of the conflict of a free prior with dynamic evidence (a moving detection where the cell was free) given to dynamic instead of unknown; docs/algorithm.md 7
   conflict_to_unknown: 1.0    # grid update: share of conflicting mass given to unknown (1 Yager, 0 Dempster); docs/algorithm.md 7
   free_mass_max: 1.0          # free evidence of one scan is at most this (a radar misses targets); 1 = eq. 7 as is
   occupied_hold_s: 0.2        # a miss within this time of an occupied measurement of the cell is no free evidence; 0 = off (docs/algorithm.md 6)
@@ -73,6 +75,7 @@ particles:
   birth_fit_share: 0.75              # share of births with the tangential velocity of a range-rate fit (docs/algorithm.md 11); 0 = all from the uniform prior
   birth_fit_radius_m: 2.0            # the fit uses the moving detections this close to the cell's detection
   birth_fit_max_sigma_mps: 5.0       # ... and only when its tangential 1-sigma is below this
+  birth_tangential_max_mps: 12.0     # births without the fit: tangential speed uniform within +-this (0: up to max_speed_mps)
   max_per_cell: 32                   # resampling keeps at most this many per cell
   min_cell_dynamic: 0.05             # cells with P(dyn) below this lose their particles
   max_speed_mps: 30.0                # bound of sampled and predicted velocities [29]

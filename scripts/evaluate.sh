@@ -230,7 +230,10 @@ n_gt, n_first, n_early, n_dropped, n_other = ped_misses()
 w(f"- **Precision: false dynamic cells and fragments.** Of the unmatched predictions, {share(dcv,'false_dynamic'):.0f} % "
   f"(crossing vehicle), {share(dcp,'false_dynamic'):.0f} % (crossing pedestrian) and {share(dur,'false_dynamic'):.0f} % (urban) have no "
   f"ground truth within 6 m; fragments are {share(dcv,'fragments'):.0f} / {share(dcp,'fragments'):.0f} / {share(dur,'fragments'):.0f} %. "
-  "Three rules keep false dynamic cells on static structure down (docs/algorithm.md, choices 6 and 9). "
+  "Four rules keep false dynamic cells on static structure down (docs/algorithm.md, choices 6, 9 and 17). "
+  "Particles that stray into a static cell (smear, births with wrong velocities) turn it dynamic through eq. 17 "
+  "only by their share of its occupied mass: as printed, a few of them move 90 % of a parked car's static mass to "
+  "dynamic per 0.1 s. "
   "Radar-Dynablox converts a static cell only after T_free 12 observations of free space at confidence 0.95: "
   "wall-edge cells flicker between free and static (the footprint's near edge moves with the range noise), and "
   "with T_free 4 observations and `free_confidence` 0.8 (occupied hold off) 243 false dynamic cells per "
@@ -291,7 +294,7 @@ w(f"- **HSBOF-RS** (the published method as read in docs/algorithm.md, section H
   "the space around it; elsewhere particles with wrong velocities keep their weight and fly on, which gives scattered "
   "clusters and the large Δv. Most of those clusters live for less than two seconds and their cells stay "
   "occupied, so the vacated proof of the shared object extraction holds them back (docs/objects.md step 6; with "
-  "it off, crossing car precision 33.0 % on this seed, 35.8 % over the three seeds): that, not the filter, is why "
+  "it off, crossing car precision 29.9 % on this seed, 36.1 % over the three seeds): that, not the filter, is why "
   "its precision is far above the paper's 12 %. Where the car's range rate vanishes mid-crossing, eqs. 8–9 make its "
   "cells static (the paper's Fig. 5); only particles carry dynamic mass into them.")
 ur2 = ur["table2"]

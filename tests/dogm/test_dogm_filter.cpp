@@ -486,6 +486,42 @@ TEST(DogmFilter, PignisticBirthDecisionSeedsParticlesOnTheFirstScanOfAMovingTarg
 // U^(reference / f) and the free, static and dynamic masses keep their proportions. A radar at the
 // reference rate or faster is untouched (bit-identical grid), and so are a radar's first two scans
 // (f is 1 / its shortest interval, taken from two intervals on).
+// state.free_to_dynamic: a target walks out of free space towards the radar at 1.5 m/s (one
+// detection per scan, rcs' 1/3 between a wall and a weak return). The conflict of the free prior
+// with its dynamic evidence goes to dynamic, so its cell becomes argmax dynamic (and gets
+// particles) after fewer scans than with Yager's rule alone, where the free prior absorbs the hits.
+TEST(DogmFilter, AMoverEnteringFreeSpaceTurnsDynamicSoonerWithFreeToDynamic) {
+  const SensorMount m = frontRadar();
+  const EgoState e = ego(0, 0, 0);
+  const auto scansToDynamic = [&](double ftd) {
+    DogmParams p = DogmParams::defaults();
+    p.state.free_to_dynamic = ftd;
+    DogmFilter f(p, 5);
+    for (int k = 0; k < 80; ++k) {
+      const std::int64_t t = k * kStepUs;
+      auto d = segment(e, m, 30.0, -6.0, 30.0, 6.0, 0.3, 0.0, 0.0, 15.0);  // wall behind
+      d.push_back(detect(e, m, 25.0, 15.0, 0.0, 0.0, -15.0));              // a weak static return
+      const bool walking = k >= 20;  // 1 s of free space first
+      const double x = 15.0 - 1.5 * (t * 1e-6 - 1.0);
+      if (walking) d.push_back(detect(e, m, x, 0.0, -1.5, 0.0, -5.0));
+      EXPECT_EQ(f.update(scan(t, m, e, d)).status, UpdateStatus::kOk);
+      EXPECT_EQ(invariantViolation(f), "");
+      if (!walking) {
+        EXPECT_GT(f.cells().p_free[f.geometry().cellIndex(15.0, 0.0)], 0.5f);
+        continue;
+      }
+      const int c = f.geometry().cellIndex(x, 0.0);
+      const CellGrid& g = f.cells();
+      if (g.p_dynamic[c] > std::max({g.p_free[c], g.p_static[c], g.p_unknown[c]})) return k - 20;
+    }
+    return 1000;
+  };
+  const int with = scansToDynamic(1.0), without = scansToDynamic(0.0);
+  std::cout << "scans until dynamic: free_to_dynamic 1 " << with << ", 0 " << without << "\n";
+  EXPECT_LE(with, 4);  // measured: 3 against 8
+  EXPECT_GE(without, with + 3);
+}
+
 TEST(DogmFilter, ASlowRadarsScanCountsAsReferenceOverItsRateScansOfEvidence) {
   const SensorMount m = frontRadar();
   const EgoState e = ego(0, 0, 0);
@@ -590,7 +626,8 @@ TEST(DogmFilter, HsbofRsDrawsItsBudgetWhereDynamicMassIsNewAndConvergesOnTheVelo
 
 // particles.birth_fit_share: a rigid target seen over 11 degrees of azimuth has range rates that
 // fix its tangential velocity (the slope of v_r over the azimuth); births take it from the fit
-// instead of the uniform prior, whose tangential spread is +-30 m/s.
+// instead of the uniform prior, whose tangential spread is +-12 m/s
+// (particles.birth_tangential_max_mps).
 TEST(DogmFilter, BirthVelocityFollowsTheRangeRateFitOfTheTarget) {
   const SensorMount m = frontRadar();
   const EgoState e = ego(0, 0, 0);
@@ -629,7 +666,9 @@ TEST(DogmFilter, BirthVelocityFollowsTheRangeRateFitOfTheTarget) {
   ASSERT_GT(prior.n, 50u);
   EXPECT_NEAR(fit.mean_vy, vy, 0.5);
   EXPECT_LT(fit.std_vy, 1.5);
-  EXPECT_GT(prior.std_vy, 8.0);  // uniform over +-30 m/s: 17 m/s
+  // uniform over +-particles.birth_tangential_max_mps (12 m/s): 6.9 m/s
+  EXPECT_GT(prior.std_vy, 5.0);
+  EXPECT_LT(prior.std_vy, 8.5);
 }
 
 TEST(DogmFilter, CrossingTargetStaysDynamicThroughZeroRangeRateInRadarCentric) {
@@ -702,10 +741,18 @@ TEST(DogmFilter, SlowObjectInLongFreeSpaceTurnsDynamicByDynabloxAfterTStatic) {
           << "first static " << first_static << ", scan period " << step_us << " us";
       EXPECT_NEAR((first_dynamic - first_static) * step_us * 1e-6, p.dynablox.t_static_s, 1e-9);
       for (int k = first_static; k < first_dynamic; ++k) EXPECT_EQ(states[k - 20], kS) << k;
-      // and it stays (mostly) dynamic while the object is there
-      int dyn_after = 0;
-      for (std::size_t k = first_dynamic - 20; k < states.size(); ++k) dyn_after += states[k] == kD;
-      EXPECT_GE(dyn_after, 0.7 * (states.size() - (first_dynamic - 20)));
+      // and it stays mostly dynamic while the object is there: its static measurements compete
+      // with the particles' share of the cell (eq. 17, modifications.eq17_particle_share), so
+      // some scans leave it unknown (measured: 9 of 14 scans dynamic, 2 static at 20 Hz), rarely
+      // static
+      int dyn_after = 0, static_after = 0;
+      for (std::size_t k = first_dynamic - 20; k < states.size(); ++k) {
+        dyn_after += states[k] == kD;
+        static_after += states[k] == kS;
+      }
+      const double after = static_cast<double>(states.size() - (first_dynamic - 20));
+      EXPECT_GE(dyn_after, 0.6 * after);
+      EXPECT_LE(static_after, 0.2 * after);
       EXPECT_GT(f.particles().cellCount(c), 0u);
     } else {
       EXPECT_EQ(first_dynamic, -1);

@@ -172,6 +172,32 @@ TEST(BayesianUpdate, ConflictShareZeroIsDempstersRuleAndHalfIsBetween) {
   EXPECT_NEAR(c[0] + c[1] + c[2] + c[3], 1.0, 1e-12);
 }
 
+TEST(BayesianUpdate, FreeToDynamicGivesAMoverEnteringFreeSpaceItsConflict) {
+  // A cell seen free (0.8) gets a moving detection's dynamic evidence (0.2). Yager: the conflict
+  // .8 * .2 = .16 is ignorance, D = .2 * .2 = .04. With the whole share to dynamic: D = .04 + .16.
+  const State4 prior = {0.2, 0.8, 0.0, 0.0};
+  const State4 meas = {0.8, 0.0, 0.0, 0.2};
+  const State4 y = combine(prior, meas, 0.0, 1.0, 0.0);
+  EXPECT_NEAR(y[kD], 0.04, kTol);
+  EXPECT_NEAR(y[kF], 0.64, kTol);
+  EXPECT_NEAR(y[kU], 0.32, kTol);
+  const State4 t = combine(prior, meas, 0.0, 1.0, 1.0);
+  EXPECT_NEAR(t[kD], 0.20, kTol);
+  EXPECT_NEAR(t[kF], 0.64, kTol);
+  EXPECT_NEAR(t[kU], 0.16, kTol);
+  const State4 h = combine(prior, meas, 0.0, 1.0, 0.5);
+  EXPECT_NEAR(h[kD], 0.12, kTol);
+  EXPECT_NEAR(h[kU], 0.24, kTol);
+  // Only that pair: a static measurement in a free cell and free space over a dynamic cell
+  // still conflict into unknown.
+  const State4 s = combine(prior, {0.8, 0.0, 0.2, 0.0}, 0.0, 1.0, 1.0);
+  EXPECT_NEAR(s[kS], 0.04, kTol);
+  EXPECT_NEAR(s[kU], 0.32, kTol);
+  const State4 f = combine({0.2, 0.0, 0.0, 0.8}, {0.8, 0.2, 0.0, 0.0}, 0.0, 1.0, 1.0);
+  EXPECT_NEAR(f[kD], 0.64, kTol);
+  EXPECT_NEAR(f[kU], 0.32, kTol);
+}
+
 // ---------------------------------------------------------------- eq. 14 and Dynablox
 
 TEST(StateCorrection, Eq14ShiftsStaticToDynamicForAMovingCell) {
@@ -365,6 +391,24 @@ TEST(OccupancyPrediction, Eq17AtTheReferenceStepMatchesThePaper) {
   EXPECT_NEAR(lim[kD][kD], 0.0, kTol);
 }
 
+TEST(OccupancyPrediction, MovingShareWeighsPMovingByTheParticlesShareOfOccupancy) {
+  // A static cell (S .9) that one stray particle reached (D .05): eq. 17 turns static into dynamic
+  // at .05 / .95 of P(v != 0); a cell the particles hold (D .8, S .1) at 8 / 9 of it.
+  EXPECT_NEAR(OccupancyPrediction::movingShare(0.9, {0.05, 0.0, 0.9, 0.05}), 0.9 * 0.05 / 0.95,
+              kTol);
+  EXPECT_NEAR(OccupancyPrediction::movingShare(0.9, {0.1, 0.0, 0.1, 0.8}), 0.9 * 0.8 / 0.9, kTol);
+  EXPECT_NEAR(OccupancyPrediction::movingShare(0.9, {0.5, 0.5, 0.0, 0.0}), 0.9, kTol);  // no S, D
+  // Applied through eq. 17 at the reference step: the static mass moved to dynamic.
+  const OccupancyPrediction pred(PredictionParams{});
+  const State4 x = {0.05, 0.0, 0.9, 0.05};
+  const State4 plain = OccupancyPrediction::apply(pred.transition(0.1, 0.9, 0.1), x);
+  const State4 weighed = OccupancyPrediction::apply(
+      pred.transition(0.1, OccupancyPrediction::movingShare(0.9, x), 0.1), x);
+  EXPECT_GT(plain[kD], 0.5);
+  EXPECT_LT(weighed[kD], 0.15);
+  EXPECT_GT(weighed[kS], 0.7);
+}
+
 TEST(OccupancyPrediction, TwoHalfStepsEqualOneStepAndZeroDtIsIdentity) {
   OccupancyPrediction pred(DogmParams::defaults().prediction);
   const State4 x = {0.1, 0.5, 0.3, 0.1};
@@ -475,11 +519,12 @@ TEST(StateBlock, FourCellArithmeticEqualsTheScalarKernelsBitForBit) {
   // block::masses / block::combine (AVX2 four cells at a time where the CPU has it, the scalar
   // kernels for the rest) against kernel::massesOf / kernel::combine cell by cell: every class
   // (and an out-of-range one: the unknown branch), f_d 0 and > 0, RCS 0..1, weights, priors at the
-  // floor and zero, Yager, Dempster and a mix, min_p 0.
+  // floor and zero, Yager, Dempster and a mix, min_p 0, free-to-dynamic share 0, 1 and between.
   std::mt19937 gen(5);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   for (const double ctu : {1.0, 0.0, 0.3}) {
     for (const double min_p : {1e-4, 0.0}) {
+      const double ftd = ctu == 1.0 ? (min_p > 0.0 ? 1.0 : 0.0) : (ctu == 0.3 ? 0.5 : 0.0);
       StateParams sp;
       sp.free_mass_max = ctu == 0.3 ? 0.7 : 1.0;
       const int n = 203;  // not a multiple of four: the scalar tail runs too
@@ -516,12 +561,12 @@ TEST(StateBlock, FourCellArithmeticEqualsTheScalarKernelsBitForBit) {
         ASSERT_EQ(meas.m_s[i], m[kS]);
         ASSERT_EQ(meas.m_d[i], m[kD]);
       }
-      block::combine(meas, 0, n, s, min_p, ctu);
+      block::combine(meas, 0, n, s, min_p, ctu, ftd);
       int conflicting = 0;
       for (int i = 0; i < n; ++i) {
         const State4 p = {prior[4 * i], prior[4 * i + 1], prior[4 * i + 2], prior[4 * i + 3]};
         const State4 m = {meas.m_u[i], meas.m_f[i], meas.m_s[i], meas.m_d[i]};
-        const State4 o = kernel::combine(p, m, min_p, ctu);
+        const State4 o = kernel::combine(p, m, min_p, ctu, ftd);
         conflicting += p[kU] * m[kU] + p[kF] * (m[kF] + m[kU]) + p[kU] * m[kF] < 0.99;
         SCOPED_TRACE(::testing::Message() << "cell " << i << " ctu " << ctu);
         ASSERT_EQ(s.pu[i], static_cast<float>(o[kU]));
@@ -1111,7 +1156,13 @@ TEST(Config, ModeSelectsPresetAndSwitchesOverride) {
   EXPECT_TRUE(h.state.rcs_weighting);
   EXPECT_FALSE(h.particles.range_rate_sampling);
   EXPECT_EQ(h.particles.scheme, ParticleScheme::kGlobalBudget);
+  EXPECT_FALSE(h.prediction.moving_share_of_occupancy);  // the baseline keeps eq. 17 as printed
   EXPECT_EQ(DogmParams::defaults().particles.scheme, ParticleScheme::kDynamicCells);
+  EXPECT_TRUE(DogmParams::defaults().prediction.moving_share_of_occupancy);
+  const DogmParams he = DogmParams::fromYaml(
+      YAML::Load("mode: hsbof_rs\nmodifications: {eq17_particle_share: true}"));
+  EXPECT_TRUE(he.prediction.moving_share_of_occupancy);
+  EXPECT_EQ(he.modificationsOffPreset(), std::vector<std::string>{"eq17_particle_share"});
   const DogmParams hp =
       DogmParams::fromYaml(YAML::Load("mode: hsbof_rs\nmodifications: {particles: dynamic_cells}"));
   EXPECT_EQ(hp.particles.scheme, ParticleScheme::kDynamicCells);

@@ -95,12 +95,15 @@ inline void massesOf(double f, MeasClass cls, double p_moving, double rcs_n, dou
 }
 
 /// Conjunctive combination (the public combine() documents it).
-inline State4 combine(const State4& p, const State4& m, double min_p, double conflict_to_unknown) {
+inline State4 combine(const State4& p, const State4& m, double min_p, double conflict_to_unknown,
+                      double free_to_dynamic = 0.0) {
   // Conjunctive combination of evidence on single states; U is the whole frame (ignorance).
   State4 o;
   o[kF] = p[kF] * (m[kF] + m[kU]) + p[kU] * m[kF];
   o[kS] = p[kS] * (m[kS] + m[kU]) + p[kU] * m[kS];
-  o[kD] = p[kD] * (m[kD] + m[kU]) + p[kU] * m[kD];
+  // A moving detection in a cell that was free: something moved in. The share free_to_dynamic of
+  // that conflict (free prior, dynamic measurement) is evidence of the transition, not ignorance.
+  o[kD] = p[kD] * (m[kD] + m[kU]) + p[kU] * m[kD] + free_to_dynamic * p[kF] * m[kD];
   o[kU] = p[kU] * m[kU];
   // Conflict (e.g. a free cell measured occupied) becomes unknown (Yager's rule) instead of being
   // renormalised away: a cell that changes its state passes through "unknown" instead of the old

@@ -66,8 +66,9 @@ void CellStateModel::compute(MeasurementGrid& meas, const DetectionSet& dets, co
   }
 }
 
-State4 combine(const State4& p, const State4& m, double min_p, double conflict_to_unknown) {
-  return kernel::combine(p, m, min_p, conflict_to_unknown);
+State4 combine(const State4& p, const State4& m, double min_p, double conflict_to_unknown,
+               double free_to_dynamic) {
+  return kernel::combine(p, m, min_p, conflict_to_unknown, free_to_dynamic);
 }
 
 // As the grid update of DogmFilter::stateStep: block::combine over blocks of measured cells.

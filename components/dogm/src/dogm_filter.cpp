@@ -330,9 +330,11 @@ void DogmFilter::predict(double dt_s, int dcol, int drow) {
     double vx = 0.0, vy = 0.0;
     particles_.cellMeanVelocity(c, vx, vy);
     const double pm = correction_.pMoving(fastHypot(vx, vy));
-    const Matrix4 m = prediction_.transition(decay, pm, 1.0 - pm);
     const State4 x = {saved_state_[4 * slot], saved_state_[4 * slot + 1],
                       saved_state_[4 * slot + 2], saved_state_[4 * slot + 3]};
+    const double pm_s =
+        p_.prediction.moving_share_of_occupancy ? OccupancyPrediction::movingShare(pm, x) : pm;
+    const Matrix4 m = prediction_.transition(decay, pm_s, 1.0 - pm);
     const State4 y = OccupancyPrediction::apply(m, x);
     double wsum = 0.0;
     for (std::size_t k = b; k < e; ++k) wsum += particles_.weight[k];
@@ -738,7 +740,10 @@ void DogmFilter::birthVelocity(const SensorPose& pose, double x, double y, int d
       vt = -fit_vx_[det] * ly + fit_vy_[det] * lx + st * rng_.normal();
       vt = std::clamp(vt, -vt_max, vt_max);
     } else {
-      vt = rng_.uniform(-vt_max, vt_max);
+      const double vt_prior = pp.birth_tangential_max_mps > 0.0
+                                  ? std::min(vt_max, pp.birth_tangential_max_mps)
+                                  : vt_max;
+      vt = rng_.uniform(-vt_prior, vt_prior);
     }
     vx = vr * lx - vt * ly;
     vy = vr * ly + vt * lx;
@@ -901,7 +906,8 @@ void DogmFilter::stateStep(const SensorPose& pose, std::int64_t t_us, double vr_
         }
       }
     }
-    block::combine(meas_, k0, nb, s, min_p, to_unknown);  // the grid update
+    block::combine(meas_, k0, nb, s, min_p, to_unknown,
+                   p_.state.free_to_dynamic);  // the grid update
     for (int i = 0; i < nb; ++i) {
       const std::size_t k = k0 + static_cast<std::size_t>(i);
       const std::int32_t c = meas_.cell[k];

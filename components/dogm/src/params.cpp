@@ -36,6 +36,9 @@ void DogmParams::applyMode(Mode m) {
   dynablox.enabled = rc;
   particles.range_rate_sampling = rc;
   particles.scheme = rc ? ParticleScheme::kDynamicCells : ParticleScheme::kGlobalBudget;
+  // Not one of the paper's modifications but a reading of eq. 17 made for the radar-centric
+  // filter (docs/algorithm.md 17); the baseline keeps eq. 17 as printed.
+  prediction.moving_share_of_occupancy = rc;
 }
 
 std::vector<std::string> DogmParams::modificationsOffPreset() const {
@@ -50,6 +53,9 @@ std::vector<std::string> DogmParams::modificationsOffPreset() const {
     off.emplace_back("range_rate_particle_sampling");
   }
   if (particles.scheme != preset.particles.scheme) off.emplace_back("particles");
+  if (prediction.moving_share_of_occupancy != preset.prediction.moving_share_of_occupancy) {
+    off.emplace_back("eq17_particle_share");
+  }
   return off;
 }
 
@@ -121,6 +127,7 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root, const config::Source& so
             {{"dynamic_cells", ParticleScheme::kDynamicCells},
              {"global_budget", ParticleScheme::kGlobalBudget}},
             p.particles.scheme);
+    m.get("eq17_particle_share", p.prediction.moving_share_of_occupancy);
     m.finish();
   }
   {
@@ -151,6 +158,7 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root, const config::Source& so
     m.get("evidence_reference_rate_hz", p.state.evidence_reference_rate_hz);
     m.get("free_mass_max", p.state.free_mass_max);
     m.get("conflict_to_unknown", p.state.conflict_to_unknown);
+    m.get("free_to_dynamic", p.state.free_to_dynamic);
     m.get("occupied_hold_s", p.state.occupied_hold_s);
     m.finish();
   }
@@ -201,6 +209,7 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root, const config::Source& so
     m.get("birth_fit_share", p.particles.birth_fit_share);
     m.get("birth_fit_radius_m", p.particles.birth_fit_radius_m);
     m.get("birth_fit_max_sigma_mps", p.particles.birth_fit_max_sigma_mps);
+    m.get("birth_tangential_max_mps", p.particles.birth_tangential_max_mps);
     m.get("max_per_cell", p.particles.max_per_cell);
     m.get("min_cell_dynamic", p.particles.min_cell_dynamic);
     m.get("max_speed_mps", p.particles.max_speed_mps);
@@ -303,6 +312,7 @@ void DogmParams::validate() const {
   requireRange("state.free_mass_max", state.free_mass_max, 0.0, 1.0);
   requireRange("state.evidence_reference_rate_hz", state.evidence_reference_rate_hz, 0.0, 1000.0);
   requireRange("state.conflict_to_unknown", state.conflict_to_unknown, 0.0, 1.0);
+  requireRange("state.free_to_dynamic", state.free_to_dynamic, 0.0, 1.0);
   requireRange("state.occupied_hold_s", state.occupied_hold_s, 0.0, 10.0);
   requireRange("correction.s_l", correction.s_l, 0.0, 1.0);
   requireRange("correction.d_l", correction.d_l, 0.0, 1.0);
@@ -339,6 +349,8 @@ void DogmParams::validate() const {
   requireRange("particles.birth_fit_share", particles.birth_fit_share, 0.0, 1.0);
   requireRange("particles.birth_fit_radius_m", particles.birth_fit_radius_m, 0.0, 100.0);
   requireRange("particles.birth_fit_max_sigma_mps", particles.birth_fit_max_sigma_mps, 0.0, 1000.0);
+  requireRange("particles.birth_tangential_max_mps", particles.birth_tangential_max_mps, 0.0,
+               1000.0);
   requireRange("particles.min_cell_dynamic", particles.min_cell_dynamic, 0.0, 1.0);
   requireRange("particles.max_speed_mps", particles.max_speed_mps, 0.0, 1000.0, true);
   requireRange("particles.range_rate_sigma_mps", particles.range_rate_sigma_mps, 0.0, 100.0, true);

@@ -45,6 +45,11 @@ State4 OccupancyPrediction::apply(const Matrix4& m, const State4& x) {
   return y;
 }
 
+double OccupancyPrediction::movingShare(double p_moving, const State4& x) {
+  const double occ = x[kD] + x[kS];
+  return occ > 0.0 ? p_moving * x[kD] / occ : p_moving;
+}
+
 namespace {
 // One particle over dt_s (sq = sqrt(dt_s)).
 inline void moveOne(double dt_s, double sq, double pos_noise, double vel_noise, double max_speed,

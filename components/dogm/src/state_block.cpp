@@ -50,12 +50,12 @@ void massesScalar(const StateParams& p, MeasurementGrid& meas, std::size_t k0, i
 }
 
 void combineScalar(const MeasurementGrid& meas, std::size_t k0, int from, int n, Scratch& s,
-                   double min_p, double conflict_to_unknown) {
+                   double min_p, double conflict_to_unknown, double free_to_dynamic) {
   for (int i = from; i < n; ++i) {
     const std::size_t k = k0 + static_cast<std::size_t>(i);
     const State4 prior = {s.pu[i], s.pf[i], s.ps[i], s.pd[i]};
     const State4 m = {meas.m_u[k], meas.m_f[k], meas.m_s[k], meas.m_d[k]};
-    const State4 o = kernel::combine(prior, m, min_p, conflict_to_unknown);
+    const State4 o = kernel::combine(prior, m, min_p, conflict_to_unknown, free_to_dynamic);
     s.pu[i] = static_cast<float>(o[kU]);
     s.pf[i] = static_cast<float>(o[kF]);
     s.ps[i] = static_cast<float>(o[kS]);
@@ -134,10 +134,10 @@ RDOGM_AVX2 int massesAvx2(const StateParams& p, MeasurementGrid& meas, std::size
 }
 
 RDOGM_AVX2 int combineAvx2(const MeasurementGrid& meas, std::size_t k0, int n, Scratch& s,
-                           double min_p, double conflict_to_unknown) {
+                           double min_p, double conflict_to_unknown, double free_to_dynamic) {
   const __m256d one = _mm256_set1_pd(1.0), zero = _mm256_setzero_pd();
   const __m256d tiny = _mm256_set1_pd(1e-9), ctu = _mm256_set1_pd(conflict_to_unknown);
-  const __m256d floor = _mm256_set1_pd(min_p);
+  const __m256d floor = _mm256_set1_pd(min_p), ftd = _mm256_set1_pd(free_to_dynamic);
   int i = 0;
   for (; i + 4 <= n; i += 4) {
     const std::size_t k = k0 + static_cast<std::size_t>(i);
@@ -147,7 +147,9 @@ RDOGM_AVX2 int combineAvx2(const MeasurementGrid& meas, std::size_t k0, int n, S
     const __m256d ms = load4f(meas.m_s.data() + k), md = load4f(meas.m_d.data() + k);
     __m256d of = _mm256_add_pd(_mm256_mul_pd(pf, _mm256_add_pd(mf, mu)), _mm256_mul_pd(pu, mf));
     __m256d os = _mm256_add_pd(_mm256_mul_pd(ps, _mm256_add_pd(ms, mu)), _mm256_mul_pd(pu, ms));
-    __m256d od = _mm256_add_pd(_mm256_mul_pd(pd, _mm256_add_pd(md, mu)), _mm256_mul_pd(pu, md));
+    __m256d od = _mm256_add_pd(
+        _mm256_add_pd(_mm256_mul_pd(pd, _mm256_add_pd(md, mu)), _mm256_mul_pd(pu, md)),
+        _mm256_mul_pd(_mm256_mul_pd(ftd, pf), md));
     __m256d ou = _mm256_mul_pd(pu, mu);
     const __m256d kept = _mm256_add_pd(_mm256_add_pd(_mm256_add_pd(ou, of), os), od);
     const __m256d conflict = _mm256_sub_pd(one, kept);
@@ -194,12 +196,12 @@ void masses(const StateParams& p, MeasurementGrid& meas, std::size_t k0, int n, 
 }
 
 void combine(const MeasurementGrid& meas, std::size_t k0, int n, Scratch& s, double min_p,
-             double conflict_to_unknown) {
+             double conflict_to_unknown, double free_to_dynamic) {
   int done = 0;
 #if defined(RDOGM_STATE_AVX2)
-  if (haveAvx2()) done = combineAvx2(meas, k0, n, s, min_p, conflict_to_unknown);
+  if (haveAvx2()) done = combineAvx2(meas, k0, n, s, min_p, conflict_to_unknown, free_to_dynamic);
 #endif
-  combineScalar(meas, k0, done, n, s, min_p, conflict_to_unknown);
+  combineScalar(meas, k0, done, n, s, min_p, conflict_to_unknown, free_to_dynamic);
 }
 
 }  // namespace rdogm::dogm::block

@@ -70,9 +70,10 @@ class CellStateModel {
 /// Conjunctive combination of [U, F, S, D] vectors (U = ignorance), conflict to U (Yager), then
 /// every state floored at min_p and the result renormalised.
 /// conflict_to_unknown in [0, 1]: the share of the conflicting mass given to unknown (1: Yager's
-/// rule), the rest renormalised away (0: Dempster's rule).
+/// rule), the rest renormalised away (0: Dempster's rule). free_to_dynamic in [0, 1]: the share of
+/// the conflict between the prior's free and the measurement's dynamic mass given to dynamic first.
 State4 combine(const State4& prior, const State4& meas, double min_p,
-               double conflict_to_unknown = 1.0);
+               double conflict_to_unknown = 1.0, double free_to_dynamic = 0.0);
 
 /// Applies combine() to every cell of the measurement grid, by the code DogmFilter::stateStep
 /// runs (block::combine over blocks of cells).

@@ -80,6 +80,9 @@ struct StateParams {
   double conflict_to_unknown =
       1.0;                     ///< grid update: share of conflict to unknown (1 Yager, 0 Dempster)
   double free_mass_max = 1.0;  ///< free evidence of one scan is at most this (radars miss targets)
+  /// Grid update: the share of the conflict between a free prior and dynamic evidence (a moving
+  /// detection where the cell was free: something moved in) given to dynamic instead of unknown.
+  double free_to_dynamic = 1.0;
   /// A cell measured occupied takes no free evidence from any scan for this long afterwards (a
   /// radar that misses an object is no evidence against another that saw it); 0 = off.
   double occupied_hold_s = 0.2;
@@ -137,6 +140,9 @@ struct ParticleParams {
   /// draw it from the uniform prior. 0 = off (docs/algorithm.md).
   double birth_fit_share = 0.75;
   double birth_fit_radius_m = 2.0;       ///< detections of the fit: this close to the cell's one
+  /// Births without a fit draw their tangential speed uniformly within +-this (and |v| <= the speed
+  /// bound); 0 = up to the speed bound.
+  double birth_tangential_max_mps = 12.0;
   double birth_fit_max_sigma_mps = 5.0;  ///< fit used only when its tangential 1-sigma is below
   double epsilon = 0.01;                 ///< eq. 16
   double weight_gate_m = 3.0;            ///< eq. 16 applies when a detection is this close
@@ -159,6 +165,11 @@ struct PredictionParams {
   double free_to_unknown = 0.1;      ///< eq. 17, row 1 column 2
   double static_to_unknown = 0.1;    ///< eq. 17, row 1 column 3
   double dynamic_to_unknown = 0.05;  ///< eq. 17, row 1 column 4
+  /// Eq. 17 in a cell with particles: the static -> dynamic entry P(v != 0) is weighed by the
+  /// particles' share D / (D + S) of the cell's occupied mass (a few stray particles do not turn a
+  /// static cell dynamic); false = P(v != 0) of the mean velocity alone. Preset by the mode
+  /// (radar-centric true, HSBOF-RS false), YAML `modifications.eq17_particle_share`.
+  bool moving_share_of_occupancy = true;
 };
 
 struct TimeParams {

@@ -31,6 +31,9 @@ class OccupancyPrediction {
   Decay decay(double dt_s) const;
   Matrix4 transition(const Decay& k, double p_moving, double p_still) const;
   static State4 apply(const Matrix4& m, const State4& x);
+  /// The static -> dynamic entry of eq. 17 for a cell with particles in state x: P(v != 0) of
+  /// their mean velocity, weighed by their share D / (D + S) of the cell's occupied mass.
+  static double movingShare(double p_moving, const State4& x);
 
  private:
   PredictionParams p_;
