@@ -73,7 +73,7 @@ State4 combine(const State4& p, const State4& m, double min_p, double conflict_t
 
 // As the grid update of DogmFilter::stateStep: block::combine over blocks of measured cells.
 void updateGrid(const MeasurementGrid& meas, CellGrid& grid, double min_p,
-                double conflict_to_unknown) {
+                double conflict_to_unknown, double free_to_dynamic) {
   block::Scratch s;
   const std::size_t n = meas.size();
   for (std::size_t k0 = 0; k0 < n; k0 += block::kSize) {
@@ -85,7 +85,7 @@ void updateGrid(const MeasurementGrid& meas, CellGrid& grid, double min_p,
       s.ps[i] = grid.p_static[c];
       s.pd[i] = grid.p_dynamic[c];
     }
-    block::combine(meas, k0, nb, s, min_p, conflict_to_unknown);
+    block::combine(meas, k0, nb, s, min_p, conflict_to_unknown, free_to_dynamic);
     for (int i = 0; i < nb; ++i) {
       const std::int32_t c = meas.cell[k0 + static_cast<std::size_t>(i)];
       grid.p_unknown[c] = s.pu[i];

@@ -78,6 +78,6 @@ State4 combine(const State4& prior, const State4& meas, double min_p,
 /// Applies combine() to every cell of the measurement grid, by the code DogmFilter::stateStep
 /// runs (block::combine over blocks of cells).
 void updateGrid(const MeasurementGrid& meas, CellGrid& grid, double min_p,
-                double conflict_to_unknown = 1.0);
+                double conflict_to_unknown = 1.0, double free_to_dynamic = 0.0);
 
 }  // namespace rdogm::dogm
