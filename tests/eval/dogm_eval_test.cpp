@@ -182,6 +182,63 @@ TEST_F(DogmEvalTool, RenderWritesDecodablePngs) {
   EXPECT_GE(n, 5u);
 }
 
+// --trace-cell X Y: a row per scan with the measurement of that cell (when the scan measured it)
+// and its state after the update. A cell on the car's path: measured free before the car, then
+// occupied and dynamic with particles while it passes; states and masses are distributions.
+TEST_F(DogmEvalTool, TraceCellWritesTheCellsMeasurementAndStateEveryScan) {
+  namespace rs = rdogm::radarscenes;
+  const auto gt = rs::readObjectsGt((dataset_ / "sequence_1" / "objects_gt.csv").string());
+  ASSERT_FALSE(gt.empty());
+  const rs::GtObject& mid = gt[gt.size() / 2];
+  std::ostringstream xy;
+  xy.precision(10);
+  xy << mid.x_seq_m << ' ' << mid.y_seq_m;
+  const fs::path out = root_ / "trace";
+  const RunResult r = run("--dataset " + dataset_.string() + " --mode radar_centric --quiet " +
+                              "--trace-cell " + xy.str() + " --out " + out.string(),
+                          root_ / "trace.err");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::size_t scans = 0;
+  {
+    const rs::Dataset ds = rs::Dataset::open(dataset_.string());
+    rs::SequenceReader reader = rs::SequenceReader::open(ds, "sequence_1");
+    rs::ScanRecord rec;
+    while (reader.next(rec)) ++scans;
+  }
+  std::ifstream in(out / "cell_trace.csv");
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  EXPECT_EQ(line,
+            "sequence,timestamp_us,sensor_id,status,measured,detection,distance_m,m_unknown,m_free,"
+            "m_static,m_dynamic,p_unknown,p_free,p_static,p_dynamic,particles");
+  std::size_t rows = 0, free_before = 0, dynamic_occupied = 0;
+  std::int64_t t_first_dynamic = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) f.push_back(cell);
+    if (line.back() == ',') f.emplace_back();
+    ASSERT_EQ(f.size(), 16u) << line;
+    ++rows;
+    const std::int64_t t = std::stoll(f[1]);
+    const double p = std::stod(f[11]) + std::stod(f[12]) + std::stod(f[13]) + std::stod(f[14]);
+    EXPECT_NEAR(p, 1.0, 1e-3) << line;
+    if (f[4] != "none") {
+      const double m = std::stod(f[7]) + std::stod(f[8]) + std::stod(f[9]) + std::stod(f[10]);
+      EXPECT_NEAR(m, 1.0, 1e-3) << line;
+    }
+    if (f[4] == "free" && t < mid.timestamp_us - 1'000'000) ++free_before;
+    if (f[4] == "occupied" && std::stod(f[14]) > 0.5 && std::stoi(f[15]) > 0) {
+      if (dynamic_occupied++ == 0) t_first_dynamic = t;
+    }
+  }
+  EXPECT_EQ(rows, scans);  // the cell is inside the grid from the first scan on
+  EXPECT_GT(free_before, 20u);
+  EXPECT_GE(dynamic_occupied, 3u);
+  EXPECT_NEAR(static_cast<double>(t_first_dynamic - mid.timestamp_us) * 1e-6, 0.0, 0.5);
+}
+
 TEST_F(DogmEvalTool, PerfectPredictionsFromObjectsGtScoreOne) {
   // The counting rule, re-implemented here: a track counts at t when it has a labelled detection
   // in (t − 0.5 s, t] and its centre is inside the 100 m grid centred on the ego.
@@ -296,13 +353,15 @@ TEST_F(DogmEvalTool, BadArgumentsExitTwoWithOneLine) {
       "--dataset " + dataset_.string(),
       "--dataset " + dataset_.string() + " --objects-config " + (root_ / "none.yaml").string() +
           " --out " + (root_ / "b5").string(),
+      "--dataset " + dataset_.string() + " --trace-cell 1 --out " + (root_ / "b6").string(),
+      "--dataset " + dataset_.string() + " --trace-cell nan 1 --out " + (root_ / "b7").string(),
   };
   for (std::size_t k = 0; k < bad.size(); ++k) {
     const RunResult r = run(bad[k], root_ / "bad.err");
     EXPECT_EQ(r.exit_code, 2) << bad[k];
     EXPECT_EQ(lines(r.err), 1u) << bad[k] << ": " << r.err;
   }
-  for (const char* d : {"b1", "b2", "b3", "b5"}) {
+  for (const char* d : {"b1", "b2", "b3", "b5", "b6", "b7"}) {
     EXPECT_FALSE(fs::exists(root_ / d / "metrics.json")) << d;
   }
 }

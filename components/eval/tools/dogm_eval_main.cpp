@@ -71,7 +71,44 @@ struct Options {
   int threads = 0;  // 0: the config's compute.threads
   bool quiet = false;
   bool details = false;
+  std::vector<double> trace_cell;  // world x, y (m): cell_trace.csv; empty: none
 };
+
+/// One row of cell_trace.csv: the scan's measurement of the cell at world (x, y) (if it measured
+/// it) and the cell's state after the update. Nothing while the cell is outside the grid.
+void writeCellTrace(std::ofstream& out, const std::string& seq, const RadarScanData& scan,
+                    dogm::UpdateStatus status, const dogm::DogmFilter& filter, double x_m,
+                    double y_m) {
+  const dogm::GridGeometry& g = filter.geometry();
+  if (!filter.initialized()) return;
+  const std::int32_t c = g.cellIndex(x_m, y_m);
+  if (c < 0) return;
+  const bool used = status == dogm::UpdateStatus::kOk || status == dogm::UpdateStatus::kEmptyScan ||
+                    status == dogm::UpdateStatus::kResetTimeJump;
+  const dogm::MeasurementGrid& m = filter.lastMeasurement();
+  std::size_t k = m.size();
+  if (used) {
+    for (std::size_t i = 0; i < m.size(); ++i) {
+      if (m.cell[i] == c) {
+        k = i;
+        break;
+      }
+    }
+  }
+  static const char* const kClass[] = {"unknown", "free", "occupied"};
+  out << seq << ',' << scan.timestamp_us << ',' << scan.sensor.id << ',' << dogm::statusName(status)
+      << ',';
+  if (k < m.size()) {
+    const int cls = static_cast<int>(m.cls[k]);
+    out << (cls >= 0 && cls <= 2 ? kClass[cls] : "unknown") << ',' << m.det[k] << ',' << m.dist_m[k]
+        << ',' << m.m_u[k] << ',' << m.m_f[k] << ',' << m.m_s[k] << ',' << m.m_d[k];
+  } else {
+    out << "none,-1,,,,,";
+  }
+  const dogm::CellGrid& cells = filter.cells();
+  out << ',' << cells.p_unknown[c] << ',' << cells.p_free[c] << ',' << cells.p_static[c] << ','
+      << cells.p_dynamic[c] << ',' << filter.particles().cellCount(c) << '\n';
+}
 
 /// Unmatched predictions split by cause (Table I matching), and the class confusion of matches.
 struct Diagnostics {
@@ -280,6 +317,14 @@ int run(const Options& opt) {
   if (opt.render_ppc < 1) throw InputError("--render-scale must be >= 1");
   const std::string cfg_dir = config::shippedConfigDir(RDOGM_CONFIG_DIR);
   const bool predictions_mode = !opt.predictions.empty();
+  const bool trace = !opt.trace_cell.empty();
+  if (trace) {
+    if (opt.trace_cell.size() != 2 || !std::isfinite(opt.trace_cell[0]) ||
+        !std::isfinite(opt.trace_cell[1])) {
+      throw InputError("--trace-cell takes two finite numbers: X Y (m, sequence frame)");
+    }
+    if (predictions_mode) throw InputError("--trace-cell runs the filter: not with --predictions");
+  }
 
   dogm::DogmParams params =
       dogm::DogmParams::fromYamlFile(opt.config.empty() ? cfg_dir + "/dogm.yaml" : opt.config);
@@ -389,6 +434,12 @@ int run(const Options& opt) {
            "cells_1m,dynamic_cells_1m,static_cells_1m,free_cells_1m,unknown_cells_1m,"
            "particles_1m\n";
   }
+  std::ofstream trace_out;
+  if (trace) {
+    trace_out.open(stage.path("cell_trace.csv"));
+    trace_out << "sequence,timestamp_us,sensor_id,status,measured,detection,distance_m,m_unknown,"
+                 "m_free,m_static,m_dynamic,p_unknown,p_free,p_static,p_dynamic,particles\n";
+  }
   if (opt.details && !predictions_mode) {
     details_out.open(stage.path("objects_details.csv"));
     details_out << "sequence,timestamp_us,object_id,class,score,speed_mps,length,width,"
@@ -465,10 +516,12 @@ int run(const Options& opt) {
       frame.sequence = seq;
       frame.timestamp_us = t;
       eval::GridBounds bounds;
+      dogm::UpdateStatus scan_status = dogm::UpdateStatus::kOk;
       if (!predictions_mode) {
         // A skipped scan (time backwards, unusable pose) changes nothing: the frame scores the
         // objects of the unchanged state.
         const dogm::ScanOutcome& outcome = pipeline.process(rec.scan);
+        scan_status = outcome.update.status;
         frame.predictions = pipeline.objects();
         const double extract_ms = outcome.extract ? pipeline.lastExtractMs() : 0.0;
         evaluator.addCycleTimeMs(outcome.update_ms + extract_ms);
@@ -494,6 +547,10 @@ int run(const Options& opt) {
       evaluator.addFrame(frame);
       diagnose(frame, 2.0, diag);
       objects_csv.write(seq, t, frame.predictions);
+      if (trace_out.is_open()) {
+        writeCellTrace(trace_out, seq, rec.scan, scan_status, filter, opt.trace_cell[0],
+                       opt.trace_cell[1]);
+      }
       if (frame_details_out.is_open() && !predictions_mode) {
         const auto& st = extractor.lastStats();
         frame_details_out << seq << ',' << t << ',' << filter.numParticles() << ','
@@ -734,6 +791,10 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", opt.quiet, "no progress lines");
   app.add_flag("--details", opt.details,
                "also write objects_details.csv (per-object cluster features, nearest gt)");
+  app.add_option("--trace-cell", opt.trace_cell,
+                 "X Y (m, sequence frame): also write cell_trace.csv, per scan the measurement "
+                 "and state of that grid cell")
+      ->expected(2);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
