@@ -481,11 +481,6 @@ TEST(DogmFilter, PignisticBirthDecisionSeedsParticlesOnTheFirstScanOfAMovingTarg
   }
 }
 
-// state.evidence_reference_rate_hz: a scan of a radar measured slower than the reference (f) counts
-// as reference / f scans of its evidence: in every measured cell the unknown mass U becomes
-// U^(reference / f) and the free, static and dynamic masses keep their proportions. A radar at the
-// reference rate or faster is untouched (bit-identical grid), and so are a radar's first two scans
-// (f is 1 / its shortest interval, taken from two intervals on).
 // state.free_to_dynamic: a target walks out of free space towards the radar at 1.5 m/s (one
 // detection per scan, rcs' 1/3 between a wall and a weak return). The conflict of the free prior
 // with its dynamic evidence goes to dynamic, so its cell becomes argmax dynamic (and gets
@@ -522,6 +517,11 @@ TEST(DogmFilter, AMoverEnteringFreeSpaceTurnsDynamicSoonerWithFreeToDynamic) {
   EXPECT_GE(without, with + 3);
 }
 
+// state.evidence_reference_rate_hz: a scan of a radar measured slower than the reference (f) counts
+// as reference / f scans of its evidence: in every measured cell the unknown mass U becomes
+// U^(reference / f) and the free, static and dynamic masses keep their proportions. A radar at the
+// reference rate or faster is untouched (bit-identical grid), and so are a radar's first two scans
+// (f is 1 / its shortest interval, taken from two intervals on).
 TEST(DogmFilter, ASlowRadarsScanCountsAsReferenceOverItsRateScansOfEvidence) {
   const SensorMount m = frontRadar();
   const EgoState e = ego(0, 0, 0);
