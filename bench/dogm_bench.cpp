@@ -326,7 +326,8 @@ void BM_Step_Correction(benchmark::State& st) {
 void BM_Step_GridUpdate(benchmark::State& st) {
   StepInput in;
   for (auto _ : st) {
-    updateGrid(in.meas, in.grid, in.p.time.min_state_probability);
+    updateGrid(in.meas, in.grid, in.p.time.min_state_probability, in.p.state.conflict_to_unknown,
+               in.p.state.free_to_dynamic);
     benchmark::DoNotOptimize(in.grid.p_dynamic.data());
   }
 }

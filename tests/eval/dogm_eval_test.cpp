@@ -218,7 +218,6 @@ TEST_F(DogmEvalTool, TraceCellWritesTheCellsMeasurementAndStateEveryScan) {
     std::stringstream ss(line);
     std::string cell;
     while (std::getline(ss, cell, ',')) f.push_back(cell);
-    if (line.back() == ',') f.emplace_back();
     ASSERT_EQ(f.size(), 16u) << line;
     ++rows;
     const std::int64_t t = std::stoll(f[1]);

@@ -96,7 +96,7 @@ inline void massesOf(double f, MeasClass cls, double p_moving, double rcs_n, dou
 
 /// Conjunctive combination (the public combine() documents it).
 inline State4 combine(const State4& p, const State4& m, double min_p, double conflict_to_unknown,
-                      double free_to_dynamic = 0.0) {
+                      double free_to_dynamic) {
   // Conjunctive combination of evidence on single states; U is the whole frame (ignorance).
   State4 o;
   o[kF] = p[kF] * (m[kF] + m[kU]) + p[kU] * m[kF];

@@ -35,6 +35,6 @@ void masses(const StateParams& p, MeasurementGrid& meas, std::size_t k0, int n, 
 /// The grid update (combine) of entries [k0, k0 + n): prior s.pu..pd, measurement meas.m_*;
 /// the result is written to s.pu..pd.
 void combine(const MeasurementGrid& meas, std::size_t k0, int n, Scratch& s, double min_p,
-             double conflict_to_unknown, double free_to_dynamic = 0.0);
+             double conflict_to_unknown, double free_to_dynamic);
 
 }  // namespace rdogm::dogm::block
