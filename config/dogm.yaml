@@ -65,7 +65,10 @@ dynablox:
   neighbour_static_s: 0.5     # Dynablox ever-free rule: a cell static this long clears its neighbours' free history; 0 = off (docs/algorithm.md 9)
   neighbour_radius_cells: 5   # Chebyshev radius of that neighbourhood
   neighbour_keeps_free_s: 0.0    # a free history this long survives the neighbour rule (0 = off)
+  dynamic_keeps_free_history: true  # a dynamic cycle keeps the free history like an unknown one (false: clears it)
+  neighbour_rule_chains: false   # a cell whose convertible free history the rule cleared spreads the rule in turn; false: only cells never free that long do
   implicit_free_counts: false # implicit free space (sector without a return) counts as free history; false: only free space in front of a return
+  implicit_free_counts_below_mps: 0.5  # it counts while the ego is slower than this (m/s; 0 = never): a standing radar keeps one view of a cell
 
 particles:
   max_particles: 200000              # hard cap of the pool (births beyond it are refused and counted)

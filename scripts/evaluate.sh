@@ -461,9 +461,10 @@ if matrix:
       "(what moves, how fast, what stands around) is at the top of its YAML file.\n")
     w(open(matrix).read().rstrip("\n"))
     w("\nThe slow pedestrian (range rate below the 0.5 m/s threshold all along) and the pedestrian stepping out "
-      "between parked cars are left to Radar-Dynablox, whose neighbour rule erases the free history a slow "
-      "walker needs: docs/algorithm.md choice 9 has the mechanism, the switch that finds them "
-      "(`dynablox.neighbour_keeps_free_s`) and what it costs the drive-by scene. In the stop-and-go scene "
+      "between parked cars are left to Radar-Dynablox (free space that turns occupied): it finds them with the "
+      "paper's set, rarely with the 13 Hz sets, where the walker's clusters stay below the object filter's "
+      "`filter.min_mass`; docs/algorithm.md choice 9 has the mechanism, the rules that let the walker through "
+      "the neighbour rule and what a lower mass threshold costs elsewhere. In the stop-and-go scene "
       "the objects are ground truth only once they move; the cells they stood on were static, never free, so "
       "their range rate and the free road ahead of them are what turn them dynamic. The crossing pedestrian "
       "with the ARS 408 set is seen by the front radar only, "

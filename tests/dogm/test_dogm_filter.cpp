@@ -761,6 +761,51 @@ TEST(DogmFilter, SlowObjectInLongFreeSpaceTurnsDynamicByDynabloxAfterTStatic) {
   }
 }
 
+// Implicit free space (a sector without any return) is free history only while the ego stands
+// (dynablox.implicit_free_counts_below_mps): a radar that keeps one view of an empty sector and
+// then sees a slow object there saw it arrive. The object's sector is empty for 1 s before it
+// appears (the wall's returns lie 11-20 degrees off it), so its only history is implicit free.
+TEST(DogmFilter, ImplicitFreeSpaceIsDynabloxHistoryOnlyWhileTheEgoStands) {
+  struct Case {
+    double below_mps, ego_speed_mps;
+    bool converts;
+  };
+  for (const Case k : {Case{0.5, 0.0, true}, Case{0.0, 0.0, false}, Case{0.5, 1.0, false}}) {
+    DogmParams p = DogmParams::defaults();
+    p.dynablox.implicit_free_counts_below_mps = k.below_mps;
+    DogmFilter f(p, 3);
+    const SensorMount m = frontRadar();
+    EgoState e = ego(0, 0, 0);
+    e.vx_mps = k.ego_speed_mps;  // only this rule reads it: the pose stands in every case
+    const auto wall = segment(e, m, 25.0, 5.0, 25.0, 9.0, 0.25);
+    const double xo = 12.05, yo = 0.05;
+    for (int i = 0; i < 20; ++i) f.update(scan(i * kStepUs, m, e, wall));
+    const int c = f.geometry().cellIndex(xo, yo);
+    ASSERT_EQ(f.cells().argmax(c), kF);
+    const MeasurementGrid& meas = f.lastMeasurement();
+    int implicit = -1;
+    for (std::size_t j = 0; j < meas.size(); ++j) {
+      if (meas.cell[j] == c) implicit = meas.implicit[j];
+    }
+    ASSERT_EQ(implicit, 1) << "the object's cell is implicit free space before it appears";
+    std::size_t converted = 0;
+    for (int i = 20; i < 40; ++i) {
+      auto d = wall;
+      append(d, segment(e, m, xo, yo - 0.3, xo, yo + 0.3, 0.1, 0.0, 0.1));
+      const UpdateResult r = f.update(scan(i * kStepUs, m, e, d));
+      ASSERT_EQ(invariantViolation(f), "");
+      converted += r.false_static_cells;
+    }
+    if (k.converts) {
+      EXPECT_GT(converted, 0u) << "below " << k.below_mps << ", ego " << k.ego_speed_mps;
+      EXPECT_EQ(f.cells().argmax(c), kD);
+    } else {
+      EXPECT_EQ(converted, 0u) << "below " << k.below_mps << ", ego " << k.ego_speed_mps;
+      EXPECT_EQ(f.cells().argmax(c), kS);
+    }
+  }
+}
+
 // UpdateResult::scan_rate_hz: each radar's mean rate since the filter started, 0 on its first scan;
 // a radar silent for longer than time.max_gap_s (1 s) while others go on is measured anew.
 // longestScanPeriodS: the slowest of the radars heard within max_gap_s.

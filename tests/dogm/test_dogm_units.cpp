@@ -956,6 +956,78 @@ TEST(FalseStaticDetector, NeighbourRuleKeepsALongFreeHistoryWhenConfigured) {
   }
 }
 
+TEST(FalseStaticDetector, NeighbourRuleStopsAtCellsWhoseHistoryItClearedUnlessItChains) {
+  // A slow walker on a 1 x 12 row (radius 5 cells): it stood at cell 0 from the start (never
+  // free), then walks through cell 4 (within 0's radius) to cell 8 (beyond it, within 4's); the
+  // road at 4 and 8 had been free for 30 observations. Cell 0 clears 4's history, so 4 is not
+  // converted either way. Chaining, 4 then clears 8's and the walker is never converted; without
+  // chaining 4 passes nothing on and the walker is converted at 8 after T_static.
+  for (const bool chains : {true, false}) {
+    DynabloxParams p = DogmParams::fromYamlFile(RDOGM_CONFIG_DIR "/dogm.yaml").dynablox;
+    p.neighbour_rule_chains = chains;
+    FalseStaticDetector fsd(p);
+    fsd.setScanRate(20.0);  // T_static 4, neighbour rule after 10 static observations
+    CellGrid g;
+    g.resize(12, 1);
+    auto stat = [&](int c) {
+      setCell(g, c, 0.2f, 0.1f, 0.7f, 0.0f);
+      return fsd.observe(g, c);
+    };
+    for (int i = 0; i < 30; ++i) {
+      for (const int c : {4, 8}) {
+        setCell(g, c, 0.02f, 0.98f, 0.0f, 0.0f);
+        fsd.observe(g, c);
+      }
+    }
+    for (int i = 0; i < 15; ++i) EXPECT_FALSE(stat(0));
+    EXPECT_EQ(g.free_run[4], 0);
+    EXPECT_EQ(g.free_run[8], 30);
+    EXPECT_EQ(g.history_erased[4], chains ? 0 : 1);
+    int conv4 = 0;
+    for (int i = 0; i < 15; ++i) conv4 += stat(4);
+    EXPECT_EQ(conv4, 0) << "chains " << chains;
+    int conv8 = 0;
+    for (int i = 0; i < 6; ++i) conv8 += stat(8);
+    EXPECT_EQ(conv8, chains ? 0 : 2) << "chains " << chains;
+    // Free again for longer than T_free, cell 4 is ordinary road again.
+    for (int i = 0; i < 13; ++i) {
+      setCell(g, 4, 0.02f, 0.98f, 0.0f, 0.0f);
+      fsd.observe(g, 4);
+    }
+    EXPECT_EQ(g.history_erased[4], 0);
+  }
+}
+
+TEST(FalseStaticDetector, ADynamicCycleKeepsTheFreeHistoryWhenConfigured) {
+  // A slow walker's particles reach the road ahead of it before its detections do: the cell,
+  // free for 30 observations, is dynamic for 2, then static under the walker's near-zero range
+  // rate. Keeping the free history through the dynamic cycles (shipped), the 5th static one
+  // converts; clearing it, none does.
+  for (const bool keeps : {true, false}) {
+    DynabloxParams p = DogmParams::fromYamlFile(RDOGM_CONFIG_DIR "/dogm.yaml").dynablox;
+    p.dynamic_keeps_free_history = keeps;
+    FalseStaticDetector fsd(p);
+    fsd.setScanRate(20.0);
+    CellGrid g;
+    g.resize(1, 1);
+    for (int i = 0; i < 30; ++i) {
+      setCell(g, 0, 0.02f, 0.98f, 0.0f, 0.0f);
+      fsd.observe(g, 0);
+    }
+    for (int i = 0; i < 2; ++i) {
+      setCell(g, 0, 0.2f, 0.1f, 0.1f, 0.6f);
+      EXPECT_FALSE(fsd.observe(g, 0));
+    }
+    EXPECT_EQ(g.free_run[0], keeps ? 30 : 0);
+    int conversions = 0;
+    for (int i = 0; i < 6; ++i) {
+      setCell(g, 0, 0.2f, 0.1f, 0.7f, 0.0f);
+      conversions += fsd.observe(g, 0);
+    }
+    EXPECT_EQ(conversions, keeps ? 2 : 0) << "keeps " << keeps;
+  }
+}
+
 TEST(FalseStaticDetector, ConvertedCellsDoNotClearTheirNeighbours) {
   // A pedestrian that stops on the road: its converted cells stay static-like for long, but they
   // are latched as dynamic and must not take the free history of the pedestrian's other cells.

@@ -12,7 +12,7 @@ void CellGrid::resize(int width, int height) {
   height_ = height;
   const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
   for (auto* v : {&p_unknown, &p_free, &p_static, &p_dynamic}) v->assign(n, 0.0f);
-  for (auto* v : {&free_run, &static_run, &free_before}) v->assign(n, 0);
+  for (auto* v : {&free_run, &static_run, &free_before, &history_erased}) v->assign(n, 0);
   for (auto& v : row_tmp_) v.assign(static_cast<std::size_t>(width), 0.0f);
   last_occupied_us.clear();  // only after enableOccupiedHold
   last_occupied_vr.clear();
@@ -33,6 +33,7 @@ void CellGrid::fillUnknown() {
   std::fill(free_run.begin(), free_run.end(), 0);
   std::fill(static_run.begin(), static_run.end(), 0);
   std::fill(free_before.begin(), free_before.end(), 0);
+  std::fill(history_erased.begin(), history_erased.end(), 0);
   std::fill(last_occupied_us.begin(), last_occupied_us.end(), kNeverUs);
   std::fill(last_occupied_vr.begin(), last_occupied_vr.end(), 0.0f);
 }
@@ -81,6 +82,7 @@ void CellGrid::shift(int dcol, int drow) {
   shiftArray(free_run, dcol, drow, std::uint8_t{0});
   shiftArray(static_run, dcol, drow, std::uint8_t{0});
   shiftArray(free_before, dcol, drow, std::uint8_t{0});
+  shiftArray(history_erased, dcol, drow, std::uint8_t{0});
   if (!last_occupied_us.empty()) {
     shiftArray(last_occupied_us, dcol, drow, kNeverUs);
     shiftArray(last_occupied_vr, dcol, drow, 0.0f);
@@ -166,6 +168,7 @@ void CellGrid::decayAndShift(float uf, float us, float ud, int dcol, int drow) {
   shiftArray(free_run, dcol, drow, std::uint8_t{0});
   shiftArray(static_run, dcol, drow, std::uint8_t{0});
   shiftArray(free_before, dcol, drow, std::uint8_t{0});
+  shiftArray(history_erased, dcol, drow, std::uint8_t{0});
   if (!last_occupied_us.empty()) {
     shiftArray(last_occupied_us, dcol, drow, kNeverUs);
     shiftArray(last_occupied_vr, dcol, drow, 0.0f);

@@ -841,7 +841,7 @@ void DogmFilter::globalParticleStep(const SensorPose& pose, std::int64_t t_us, U
 // which only Dynablox reads), so the result is that of one pass per step over the measurement
 // grid.
 void DogmFilter::stateStep(const SensorPose& pose, std::int64_t t_us, double vr_std_mps,
-                           UpdateResult& r) {
+                           double ego_speed_mps, UpdateResult& r) {
   state_model_.prepare(dets_, vr_std_mps);
   const float* det_p_moving = state_model_.detPMoving();
   // Radars miss targets: within state.occupied_hold_s of a scan that measured a cell occupied, a
@@ -853,6 +853,9 @@ void DogmFilter::stateStep(const SensorPose& pose, std::int64_t t_us, double vr_
   std::int64_t* last = cells_.last_occupied_us.data();
   float* last_vr = cells_.last_occupied_vr.data();
   const bool correct = p_.correction.enabled, dynablox = p_.dynablox.enabled;
+  // With the ego standing the radar keeps one view of a cell: implicit free space there is history.
+  const bool implicit_is_history =
+      std::fabs(ego_speed_mps) < p_.dynablox.implicit_free_counts_below_mps;
   const double min_p = p_.time.min_state_probability;
   const double to_unknown = p_.state.conflict_to_unknown;
   float* pu = cells_.p_unknown.data();
@@ -916,7 +919,7 @@ void DogmFilter::stateStep(const SensorPose& pose, std::int64_t t_us, double vr_
       ps[c] = s.ps[i];
       pd[c] = s.pd[i];
       if (dynablox && meas_.cls[k] != MeasClass::kUnknown &&
-          dynablox_.observe(cells_, c, meas_.implicit[k] != 0)) {
+          dynablox_.observe(cells_, c, meas_.implicit[k] != 0 && !implicit_is_history)) {
         ++converted;
         converted_.push_back(c);
       }
@@ -1041,7 +1044,7 @@ UpdateResult DogmFilter::update(const RadarScanData& scan) {
   const double ref_hz = p_.state.evidence_reference_rate_hz;
   const double rate_hz = ref_hz > 0.0 ? nominalRate(scan.sensor.id) : 0.0;
   evidence_power_ = rate_hz > 0.0 && rate_hz < ref_hz ? ref_hz / rate_hz : 1.0;
-  stateStep(pose, t, scan.sensor.range_rate_std_mps, r);
+  stateStep(pose, t, scan.sensor.range_rate_std_mps, scan.ego.vx_mps, r);
   for (const std::int32_t c : converted_) converted_flag_[c] = 1;
   r.time.state_ms = msSince(t_step);
   // 4) particle weights (eq. 16; without range-rate sampling the occupancy likelihood alone,

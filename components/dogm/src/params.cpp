@@ -190,7 +190,10 @@ DogmParams DogmParams::fromYaml(const YAML::Node& root, const config::Source& so
     m.get("neighbour_static_s", p.dynablox.neighbour_static_s);
     m.get("neighbour_radius_cells", p.dynablox.neighbour_radius_cells);
     m.get("implicit_free_counts", p.dynablox.implicit_free_counts);
+    m.get("implicit_free_counts_below_mps", p.dynablox.implicit_free_counts_below_mps);
     m.get("neighbour_keeps_free_s", p.dynablox.neighbour_keeps_free_s);
+    m.get("neighbour_rule_chains", p.dynablox.neighbour_rule_chains);
+    m.get("dynamic_keeps_free_history", p.dynablox.dynamic_keeps_free_history);
     m.finish();
   }
   {
@@ -333,6 +336,8 @@ void DogmParams::validate() const {
   requireRange("dynablox.birth_max_speed_mps", dynablox.birth_max_speed_mps, 0.0, 1000.0, true);
   requireRange("dynablox.neighbour_static_s", dynablox.neighbour_static_s, 0.0, 60.0);
   requireRange("dynablox.neighbour_keeps_free_s", dynablox.neighbour_keeps_free_s, 0.0, 60.0);
+  requireRange("dynablox.implicit_free_counts_below_mps", dynablox.implicit_free_counts_below_mps,
+               0.0, 100.0);
   if (dynablox.neighbour_radius_cells < 1 || dynablox.neighbour_radius_cells > 10) {
     fail("dynablox.neighbour_radius_cells", "must be in [1, 10]");
   }

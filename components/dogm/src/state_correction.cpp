@@ -71,6 +71,7 @@ bool FalseStaticDetector::observe(CellGrid& g, int c, bool implicit_free) const 
   if (cls == kF) {
     if (g.p_free[c] >= p_.free_confidence && (!implicit_free || p_.implicit_free_counts)) {
       inc(g.free_run[c]);
+      if (g.free_run[c] > n_.t_free) g.history_erased[c] = 0;
       g.static_run[c] = 0;
     } else if (!latched) {
       g.static_run[c] = 0;  // transitional: breaks a static run, keeps the free history
@@ -89,7 +90,8 @@ bool FalseStaticDetector::observe(CellGrid& g, int c, bool implicit_free) const 
       g.p_static[c] = 0.0f;
       return true;
     }
-    if (n_.neighbour_static > 0 && g.static_run[c] >= n_.neighbour_static) {
+    if (n_.neighbour_static > 0 && g.static_run[c] >= n_.neighbour_static &&
+        (p_.neighbour_rule_chains || g.history_erased[c] == 0)) {
       clearNeighbourFreeHistory(g, c);
     }
     return false;
@@ -99,7 +101,7 @@ bool FalseStaticDetector::observe(CellGrid& g, int c, bool implicit_free) const 
     return false;
   }
   g.static_run[c] = 0;
-  if (cls == kD) g.free_run[c] = 0;
+  if (cls == kD && !p_.dynamic_keeps_free_history) g.free_run[c] = 0;
   return false;
 }
 
@@ -115,6 +117,15 @@ void FalseStaticDetector::clearNeighbourFreeHistory(CellGrid& g, int c) const {
   const int keep = n_.neighbour_keeps_free;
   for (int y = r0; y <= r1; ++y) {
     const std::size_t row = static_cast<std::size_t>(y) * w + c0;
+    if (!p_.neighbour_rule_chains) {
+      const std::uint8_t* fr = g.free_run.data() + row;
+      const std::uint8_t* fb = g.free_before.data() + row;
+      std::uint8_t* er = g.history_erased.data() + row;
+      for (int i = 0; i < len; ++i) {
+        const int hist = std::max(fr[i], fb[i]);
+        if (hist > n_.t_free && (keep <= 0 || hist < keep)) er[i] = 1;
+      }
+    }
     if (keep <= 0) {
       zeroBytes(g.free_run.data() + row, len);
       zeroBytes(g.free_before.data() + row, len);

@@ -58,6 +58,9 @@ class CellGrid {
   std::vector<std::uint8_t> free_run;     ///< consecutive cycles of high-confidence free space
   std::vector<std::uint8_t> static_run;   ///< consecutive cycles classified static
   std::vector<std::uint8_t> free_before;  ///< free_run when the current static run started
+  /// 1: a free history long enough to convert the cell was cleared by the neighbour rule, and the
+  /// cell has not been free that long since (it does not clear its own neighbours).
+  std::vector<std::uint8_t> history_erased;
   /// Time of the last scan that measured the cell occupied (kNeverUs: never); empty unless
   /// enableOccupiedHold() was called (DogmFilter: always; read by the occupied hold and by the
   /// object extraction).

@@ -119,7 +119,8 @@ class DogmFilter {
   bool hasMirrorPartner(std::int32_t cell, double xw, double yw, double los_x, double los_y) const;
   void updateParticleWeights(const SensorPose& pose, double vr_std_mps);
   /// Steps 2-3 of a scan fused per measured cell (eqs. 5-14, the occupied hold, Radar-Dynablox).
-  void stateStep(const SensorPose& pose, std::int64_t t_us, double vr_std_mps, UpdateResult& r);
+  void stateStep(const SensorPose& pose, std::int64_t t_us, double vr_std_mps, double ego_speed_mps,
+                 UpdateResult& r);
   void birthParticles(const SensorPose& pose, std::int64_t t_us, double vr_std_mps,
                       UpdateResult& r);
   /// Rigid-velocity fit of the range rates around detection j (birth_fit_*); false when the

@@ -119,10 +119,20 @@ struct DynabloxParams {
   /// A free history at least this long survives that rule: space observed free that long is road,
   /// not the flickering edge of a structure (0 = every history is cleared).
   double neighbour_keeps_free_s = 0.0;
+  /// Whether a cell whose convertible free history (longer than T_free) that rule cleared clears
+  /// its own neighbours in turn once static long enough. false: only cells that never had such a
+  /// history spread the rule, so it cannot follow a slow walker along its path.
+  bool neighbour_rule_chains = false;
+  /// Whether a dynamic cycle (not latched) keeps the free history like an unknown one. false: it
+  /// clears it.
+  bool dynamic_keeps_free_history = true;
   /// Whether implicit free space (a sector without any return, Prophet [22]) counts as
   /// high-confidence free history. false: only free space in front of a return does; a radar that
   /// missed a target says nothing about whether the target was there before.
   bool implicit_free_counts = false;
+  /// Implicit free space counts as free history while the ego is slower than this (m/s; 0 = never):
+  /// a standing radar keeps one view of a cell, so a target it misses stays missed.
+  double implicit_free_counts_below_mps = 0.5;
 };
 
 struct ParticleParams {
