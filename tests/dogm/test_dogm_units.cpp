@@ -998,6 +998,38 @@ TEST(FalseStaticDetector, NeighbourRuleStopsAtCellsWhoseHistoryItClearedUnlessIt
   }
 }
 
+TEST(FalseStaticDetector, NeighbourRuleMarksExactlyTheClearedHistoriesLongerThanTFree) {
+  // One row of 40 cells, the rule's trigger at 20 (its neighbourhood 15..25, 11 cells), every
+  // other cell with one history length (in free_run, then in free_before): T_free (12), one above,
+  // 127, 128, 255. Marked: the neighbourhood's cells, when that length is above T_free.
+  DynabloxParams p = DogmParams::fromYamlFile(RDOGM_CONFIG_DIR "/dogm.yaml").dynablox;
+  ASSERT_FALSE(p.neighbour_rule_chains);
+  FalseStaticDetector fsd(p);
+  fsd.setScanRate(20.0);
+  ASSERT_EQ(fsd.counts().t_free, 12);
+  for (const int v : {12, 13, 127, 128, 255}) {
+    for (const bool in_free_run : {true, false}) {
+      CellGrid g;
+      g.resize(40, 1);
+      for (int c = 0; c < 40; ++c) {
+        if (c != 20) (in_free_run ? g.free_run : g.free_before)[c] = static_cast<std::uint8_t>(v);
+      }
+      for (int i = 0; i < 12; ++i) {
+        setCell(g, 20, 0.2f, 0.1f, 0.7f, 0.0f);
+        fsd.observe(g, 20);
+      }
+      for (int c = 0; c < 40; ++c) {
+        const bool inside = c >= 15 && c <= 25 && c != 20;
+        EXPECT_EQ(g.history_erased[c], inside && v > 12 ? 1 : 0)
+            << "cell " << c << ", length " << v << (in_free_run ? " free_run" : " free_before");
+        if (inside) {
+          EXPECT_EQ(g.free_run[c] + g.free_before[c], 0) << c;
+        }
+      }
+    }
+  }
+}
+
 TEST(FalseStaticDetector, ADynamicCycleKeepsTheFreeHistoryWhenConfigured) {
   // A slow walker's particles reach the road ahead of it before its detections do: the cell,
   // free for 30 observations, is dynamic for 2, then static under the walker's near-zero range

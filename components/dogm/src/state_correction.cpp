@@ -24,6 +24,24 @@ inline void zeroBytes(std::uint8_t* p, int n) {
     for (int i = 0; i < n; ++i) p[i] = 0;
   }
 }
+
+// Whether any of the n bytes at p exceeds t. For 8 <= n <= 16 and t <= 127: two overlapping
+// 8-byte words and the "has a byte greater than t" word test (a carry out of a byte happens only
+// from a byte whose high bit is set, which the test reports anyway).
+inline bool anyByteAbove(const std::uint8_t* p, int n, int t) {
+  if (n >= 8 && n <= 16 && t >= 0 && t <= 127) {
+    constexpr std::uint64_t kOnes = ~std::uint64_t{0} / 255;
+    std::uint64_t a = 0, b = 0;
+    std::memcpy(&a, p, 8);
+    std::memcpy(&b, p + n - 8, 8);
+    const std::uint64_t add = kOnes * static_cast<std::uint64_t>(127 - t);
+    return ((((a + add) | a) | ((b + add) | b)) & (kOnes * 128)) != 0;
+  }
+  for (int i = 0; i < n; ++i) {
+    if (p[i] > t) return true;
+  }
+  return false;
+}
 }  // namespace
 
 double StateCorrection::pMoving(double speed_mps) const {
@@ -71,7 +89,9 @@ bool FalseStaticDetector::observe(CellGrid& g, int c, bool implicit_free) const 
   if (cls == kF) {
     if (g.p_free[c] >= p_.free_confidence && (!implicit_free || p_.implicit_free_counts)) {
       inc(g.free_run[c]);
-      if (g.free_run[c] > n_.t_free) g.history_erased[c] = 0;
+      // The run passes T_free + 1 once (the rule's clearing restarts it at 0): the cell is road
+      // with a history of its own again.
+      if (g.free_run[c] == n_.t_free + 1) g.history_erased[c] = 0;
       g.static_run[c] = 0;
     } else if (!latched) {
       g.static_run[c] = 0;  // transitional: breaks a static run, keeps the free history
@@ -117,7 +137,8 @@ void FalseStaticDetector::clearNeighbourFreeHistory(CellGrid& g, int c) const {
   const int keep = n_.neighbour_keeps_free;
   for (int y = r0; y <= r1; ++y) {
     const std::size_t row = static_cast<std::size_t>(y) * w + c0;
-    if (!p_.neighbour_rule_chains) {
+    if (!p_.neighbour_rule_chains && (anyByteAbove(g.free_run.data() + row, len, n_.t_free) ||
+                                      anyByteAbove(g.free_before.data() + row, len, n_.t_free))) {
       const std::uint8_t* fr = g.free_run.data() + row;
       const std::uint8_t* fb = g.free_before.data() + row;
       std::uint8_t* er = g.history_erased.data() + row;
