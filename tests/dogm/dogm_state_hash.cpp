@@ -69,6 +69,7 @@ void print(const char* tag, long step, const DogmFilter& f, const Totals& t, Gri
   cells.vec(c.free_run);
   cells.vec(c.static_run);
   cells.vec(c.free_before);
+  cells.vec(c.history_erased);
   cells.pod(f.geometry().origin_x_m);
   cells.pod(f.geometry().origin_y_m);
   const auto& p = f.particles();

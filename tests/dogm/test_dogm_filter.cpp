@@ -1129,6 +1129,7 @@ TEST(DogmFilter, TwoThreadsGiveTheResultOfOneBitForBit) {
   EXPECT_EQ(a.free_run, b.free_run);
   EXPECT_EQ(a.static_run, b.static_run);
   EXPECT_EQ(a.free_before, b.free_before);
+  EXPECT_EQ(a.history_erased, b.history_erased);
   EXPECT_EQ(a.last_occupied_us, b.last_occupied_us);
   EXPECT_EQ(one.particles().x_m, two.particles().x_m);
   EXPECT_EQ(one.particles().vy_mps, two.particles().vy_mps);

@@ -25,22 +25,38 @@ inline void zeroBytes(std::uint8_t* p, int n) {
   }
 }
 
-// Whether any of the n bytes at p exceeds t. For 8 <= n <= 16 and t <= 127: two overlapping
-// 8-byte words and the "has a byte greater than t" word test (a carry out of a byte happens only
-// from a byte whose high bit is set, which the test reports anyway).
-inline bool anyByteAbove(const std::uint8_t* p, int n, int t) {
+// 0x80 in each byte of x greater than t, 0 elsewhere (t <= 127): the low seven bits plus 127 - t
+// reach the high bit exactly when they exceed t, without a carry into the next byte; a byte whose
+// own high bit is set exceeds t anyway.
+inline std::uint64_t bytesAbove(std::uint64_t x, int t) {
+  constexpr std::uint64_t kOnes = ~std::uint64_t{0} / 255;
+  const std::uint64_t low = x & (kOnes * 0x7f);
+  return ((low + kOnes * static_cast<std::uint64_t>(127 - t)) | x) & (kOnes * 0x80);
+}
+
+// er[i] = 1 where fr[i] > t or fb[i] > t, for the n bytes of one neighbourhood row; other bytes
+// of er unchanged. Rows of 8 to 16 bytes (radius 4 to 7 inside the grid) as two overlapping
+// 8-byte words.
+inline void markAbove(const std::uint8_t* fr, const std::uint8_t* fb, std::uint8_t* er, int n,
+                      int t) {
   if (n >= 8 && n <= 16 && t >= 0 && t <= 127) {
-    constexpr std::uint64_t kOnes = ~std::uint64_t{0} / 255;
-    std::uint64_t a = 0, b = 0;
-    std::memcpy(&a, p, 8);
-    std::memcpy(&b, p + n - 8, 8);
-    const std::uint64_t add = kOnes * static_cast<std::uint64_t>(127 - t);
-    return ((((a + add) | a) | ((b + add) | b)) & (kOnes * 128)) != 0;
+    for (const int off : {0, n - 8}) {
+      std::uint64_t a = 0, b = 0, e = 0;
+      std::memcpy(&a, fr + off, 8);
+      std::memcpy(&b, fb + off, 8);
+      // A byte of a | b is at least each of the two: no byte of it above t, none of either is
+      // (the common case: a wall's neighbourhood cleared in the scan before).
+      if (bytesAbove(a | b, t) == 0) continue;
+      const std::uint64_t flags = (bytesAbove(a, t) | bytesAbove(b, t)) >> 7;
+      std::memcpy(&e, er + off, 8);
+      e |= flags;
+      std::memcpy(er + off, &e, 8);
+    }
+    return;
   }
   for (int i = 0; i < n; ++i) {
-    if (p[i] > t) return true;
+    if (fr[i] > t || fb[i] > t) er[i] = 1;
   }
-  return false;
 }
 }  // namespace
 
@@ -137,14 +153,19 @@ void FalseStaticDetector::clearNeighbourFreeHistory(CellGrid& g, int c) const {
   const int keep = n_.neighbour_keeps_free;
   for (int y = r0; y <= r1; ++y) {
     const std::size_t row = static_cast<std::size_t>(y) * w + c0;
-    if (!p_.neighbour_rule_chains && (anyByteAbove(g.free_run.data() + row, len, n_.t_free) ||
-                                      anyByteAbove(g.free_before.data() + row, len, n_.t_free))) {
+    if (!p_.neighbour_rule_chains) {
+      // Mark what this clearing takes from a cell that it would have converted (the histories
+      // a kept one survives are not taken).
+      std::uint8_t* er = g.history_erased.data() + row;
       const std::uint8_t* fr = g.free_run.data() + row;
       const std::uint8_t* fb = g.free_before.data() + row;
-      std::uint8_t* er = g.history_erased.data() + row;
-      for (int i = 0; i < len; ++i) {
-        const int hist = std::max(fr[i], fb[i]);
-        if (hist > n_.t_free && (keep <= 0 || hist < keep)) er[i] = 1;
+      if (keep <= 0) {
+        markAbove(fr, fb, er, len, n_.t_free);
+      } else {
+        for (int i = 0; i < len; ++i) {
+          const int hist = std::max(fr[i], fb[i]);
+          if (hist > n_.t_free && hist < keep) er[i] = 1;
+        }
       }
     }
     if (keep <= 0) {
