@@ -999,8 +999,8 @@ TEST(FalseStaticDetector, NeighbourRuleStopsAtCellsWhoseHistoryItClearedUnlessIt
 }
 
 TEST(FalseStaticDetector, NeighbourRuleMarksExactlyTheClearedHistoriesLongerThanTFree) {
-  // One row of 40 cells, the rule's trigger at 20 (its neighbourhood 15..25, 11 cells), every
-  // other cell with one history length (in free_run, then in free_before): T_free (12), one above,
+  // One row of 40 cells, the rule's trigger at 20 (its neighbourhood 15..25, 11 cells), each
+  // other cell with the same history length (in free_run, then in free_before): T_free (12), 13,
   // 127, 128, 255. Marked: the neighbourhood's cells, when that length is above T_free.
   DynabloxParams p = DogmParams::fromYamlFile(RDOGM_CONFIG_DIR "/dogm.yaml").dynablox;
   ASSERT_FALSE(p.neighbour_rule_chains);
