@@ -926,6 +926,25 @@ TEST(FalseStaticDetector, LongStaticCellClearsTheFreeHistoryOfItsNeighboursOnly)
   }
 }
 
+// n observed cycles of cell c as high-confidence free space / as static (not converted before);
+// returns the conversions among them.
+int observeFree(const FalseStaticDetector& fsd, CellGrid& g, int c, int n) {
+  int conversions = 0;
+  for (int i = 0; i < n; ++i) {
+    setCell(g, c, 0.02f, 0.98f, 0.0f, 0.0f);
+    conversions += fsd.observe(g, c);
+  }
+  return conversions;
+}
+int observeStatic(const FalseStaticDetector& fsd, CellGrid& g, int c, int n) {
+  int conversions = 0;
+  for (int i = 0; i < n; ++i) {
+    setCell(g, c, 0.2f, 0.1f, 0.7f, 0.0f);
+    conversions += fsd.observe(g, c);
+  }
+  return conversions;
+}
+
 TEST(FalseStaticDetector, NeighbourRuleKeepsALongFreeHistoryWhenConfigured) {
   // A slow walker: the road ahead of it (cell 2) has been free for 30 observations when the
   // walker's footprint (cell 0, 0.4 m away) has been static for 10 and more; then the walker
@@ -939,20 +958,10 @@ TEST(FalseStaticDetector, NeighbourRuleKeepsALongFreeHistoryWhenConfigured) {
     fsd.setScanRate(20.0);
     CellGrid g;
     g.resize(3, 1);
-    for (int i = 0; i < 30; ++i) {
-      setCell(g, 2, 0.02f, 0.98f, 0.0f, 0.0f);
-      fsd.observe(g, 2);
-    }
-    for (int i = 0; i < 15; ++i) {  // the footprint: static, never free before (not converted)
-      setCell(g, 0, 0.2f, 0.1f, 0.7f, 0.0f);
-      EXPECT_FALSE(fsd.observe(g, 0));
-    }
-    int conversions = 0;
-    for (int i = 0; i < 6; ++i) {
-      setCell(g, 2, 0.2f, 0.1f, 0.7f, 0.0f);
-      conversions += fsd.observe(g, 2);
-    }
-    EXPECT_EQ(conversions, keep == 0.0 ? 0 : 2) << "keep " << keep;
+    observeFree(fsd, g, 2, 30);
+    // the footprint: static, never free before (not converted)
+    EXPECT_EQ(observeStatic(fsd, g, 0, 15), 0);
+    EXPECT_EQ(observeStatic(fsd, g, 2, 6), keep == 0.0 ? 0 : 2) << "keep " << keep;
   }
 }
 
@@ -969,31 +978,16 @@ TEST(FalseStaticDetector, NeighbourRuleStopsAtCellsWhoseHistoryItClearedUnlessIt
     fsd.setScanRate(20.0);  // T_static 4, neighbour rule after 10 static observations
     CellGrid g;
     g.resize(12, 1);
-    auto stat = [&](int c) {
-      setCell(g, c, 0.2f, 0.1f, 0.7f, 0.0f);
-      return fsd.observe(g, c);
-    };
-    for (int i = 0; i < 30; ++i) {
-      for (const int c : {4, 8}) {
-        setCell(g, c, 0.02f, 0.98f, 0.0f, 0.0f);
-        fsd.observe(g, c);
-      }
-    }
-    for (int i = 0; i < 15; ++i) EXPECT_FALSE(stat(0));
+    observeFree(fsd, g, 4, 30);
+    observeFree(fsd, g, 8, 30);
+    EXPECT_EQ(observeStatic(fsd, g, 0, 15), 0);
     EXPECT_EQ(g.free_run[4], 0);
     EXPECT_EQ(g.free_run[8], 30);
     EXPECT_EQ(g.history_erased[4], chains ? 0 : 1);
-    int conv4 = 0;
-    for (int i = 0; i < 15; ++i) conv4 += stat(4);
-    EXPECT_EQ(conv4, 0) << "chains " << chains;
-    int conv8 = 0;
-    for (int i = 0; i < 6; ++i) conv8 += stat(8);
-    EXPECT_EQ(conv8, chains ? 0 : 2) << "chains " << chains;
+    EXPECT_EQ(observeStatic(fsd, g, 4, 15), 0) << "chains " << chains;
+    EXPECT_EQ(observeStatic(fsd, g, 8, 6), chains ? 0 : 2) << "chains " << chains;
     // Free again for longer than T_free, cell 4 is ordinary road again.
-    for (int i = 0; i < 13; ++i) {
-      setCell(g, 4, 0.02f, 0.98f, 0.0f, 0.0f);
-      fsd.observe(g, 4);
-    }
+    observeFree(fsd, g, 4, 13);
     EXPECT_EQ(g.history_erased[4], 0);
   }
 }
@@ -1014,10 +1008,7 @@ TEST(FalseStaticDetector, NeighbourRuleMarksExactlyTheClearedHistoriesLongerThan
       for (int c = 0; c < 40; ++c) {
         if (c != 20) (in_free_run ? g.free_run : g.free_before)[c] = static_cast<std::uint8_t>(v);
       }
-      for (int i = 0; i < 12; ++i) {
-        setCell(g, 20, 0.2f, 0.1f, 0.7f, 0.0f);
-        fsd.observe(g, 20);
-      }
+      observeStatic(fsd, g, 20, 12);
       for (int c = 0; c < 40; ++c) {
         const bool inside = c >= 15 && c <= 25 && c != 20;
         EXPECT_EQ(g.history_erased[c], inside && v > 12 ? 1 : 0)
@@ -1042,21 +1033,13 @@ TEST(FalseStaticDetector, ADynamicCycleKeepsTheFreeHistoryWhenConfigured) {
     fsd.setScanRate(20.0);
     CellGrid g;
     g.resize(1, 1);
-    for (int i = 0; i < 30; ++i) {
-      setCell(g, 0, 0.02f, 0.98f, 0.0f, 0.0f);
-      fsd.observe(g, 0);
-    }
+    observeFree(fsd, g, 0, 30);
     for (int i = 0; i < 2; ++i) {
       setCell(g, 0, 0.2f, 0.1f, 0.1f, 0.6f);
       EXPECT_FALSE(fsd.observe(g, 0));
     }
     EXPECT_EQ(g.free_run[0], keeps ? 30 : 0);
-    int conversions = 0;
-    for (int i = 0; i < 6; ++i) {
-      setCell(g, 0, 0.2f, 0.1f, 0.7f, 0.0f);
-      conversions += fsd.observe(g, 0);
-    }
-    EXPECT_EQ(conversions, keeps ? 2 : 0) << "keeps " << keeps;
+    EXPECT_EQ(observeStatic(fsd, g, 0, 6), keeps ? 2 : 0) << "keeps " << keeps;
   }
 }
 
